@@ -1,0 +1,146 @@
+//! The throughput benchmark of `shared/data/README.md`: a settled packing
+//! between four walls under gravity, linear contacts `k_n = k_s = 1e8 N/m`,
+//! `μ = 0.25`, mass-weighted normal damping `γ_n = 333,942 s⁻¹`,
+//! frictionless walls with the same `k_n`, `dt = 1.8249e-7 s`, Verlet skin
+//! 4e-5 m — the scene the LAMMPS and YADE figures there were measured on.
+
+use crate::error::{InputError, SimError};
+use crate::io::Packing;
+use crate::math::{Real, Vec2};
+use crate::params::{NormalDamping, Params, TimeStep};
+use crate::scene::Scene;
+use crate::sim::Simulation;
+use serde::Serialize;
+use std::path::Path;
+use std::time::Instant;
+
+/// The reference scene's time step (s).
+pub const BENCH_DT: Real = 1.8249e-7;
+/// The reference scene's normal damping (1/s).
+pub const BENCH_GAMMA_N: Real = 333_942.0;
+/// The reference scene's Verlet skin (m).
+pub const BENCH_SKIN: Real = 4e-5;
+
+/// What a benchmark run measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchReport {
+    /// Timed steps.
+    pub steps: u64,
+    /// Wall-clock seconds of the timed steps.
+    pub wall_s: f64,
+    /// Nanoseconds per disk per step.
+    pub ns_per_particle_step: f64,
+    /// Nanoseconds per grain per step.
+    pub ns_per_grain_step: f64,
+    /// Disk–disk contacts (overlap > 0) at the end.
+    pub contacts: usize,
+    /// Contacts × steps / second.
+    pub contacts_per_s: f64,
+    /// Threads used.
+    pub threads: usize,
+    /// Disks.
+    pub disks: usize,
+    /// Grains.
+    pub grains: usize,
+    /// Neighbour-list builds during the timed steps.
+    pub rebuilds: u64,
+    /// Heap bytes held by the simulation per disk.
+    pub heap_bytes_per_disk: f64,
+    /// Candidate pairs in the Verlet list.
+    pub candidate_pairs: usize,
+    /// Nanoseconds per disk-step spent in each stage of the step.
+    pub stage_ns_per_particle_step: StageNs,
+}
+
+/// Per-stage time of the benchmark (ns per disk per step).
+#[derive(Debug, Clone, Serialize)]
+pub struct StageNs {
+    /// `update_neighbors`.
+    pub update_neighbors: f64,
+    /// `compute_contacts`.
+    pub compute_contacts: f64,
+    /// `apply_controllers`.
+    pub apply_controllers: f64,
+    /// `integrate`.
+    pub integrate: f64,
+    /// `measure`.
+    pub measure: f64,
+}
+
+/// The benchmark scene on a packing file.
+pub fn scene(packing: &Path, threads: usize) -> Result<Scene, InputError> {
+    let p = Packing::read(packing, true)?;
+    let grains = p.grains();
+    let mean_d = 2.0 * p.disks.iter().map(|d| d.1).sum::<Real>() / p.disks.len() as Real;
+    let params = Params {
+        kn: 1e8,
+        ks: 1e8,
+        mu: 0.25,
+        k_wall: 1e8,
+        damping: NormalDamping::GammaN(BENCH_GAMMA_N),
+        local_damping: 0.0,
+        gravity: Vec2::new(0.0, -9.81),
+        dt: TimeStep::Fixed(BENCH_DT),
+        skin_factor: BENCH_SKIN / mean_d,
+        threads,
+        ..Params::default()
+    };
+    Ok(Scene {
+        params,
+        grains,
+        walls: p.walls(),
+    })
+}
+
+/// Builds the scene, runs `warmup` untimed steps, then times `steps`.
+pub fn run(
+    packing: &Path,
+    steps: u64,
+    warmup: u64,
+    threads: usize,
+) -> Result<BenchReport, BenchError> {
+    let mut sim = Simulation::new(scene(packing, threads)?)?;
+    sim.run(warmup)?;
+    let rebuilds0 = sim.rebuilds();
+    let timers0 = sim.timers();
+    let t0 = Instant::now();
+    sim.run(steps)?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    let contacts = sim.contacts().active_pairs();
+    let (disks, grains) = (sim.disks().len(), sim.grains().len());
+    let ns = wall_s * 1e9 / steps as f64;
+    let (t1, per) = (sim.timers(), 1e9 / (steps as f64 * disks as f64));
+    let stage = |a: std::time::Duration, b: std::time::Duration| (a - b).as_secs_f64() * per;
+    Ok(BenchReport {
+        steps,
+        wall_s,
+        ns_per_particle_step: ns / disks as f64,
+        ns_per_grain_step: ns / grains as f64,
+        contacts,
+        contacts_per_s: contacts as f64 * steps as f64 / wall_s,
+        threads,
+        disks,
+        grains,
+        rebuilds: sim.rebuilds() - rebuilds0,
+        heap_bytes_per_disk: sim.heap_bytes() as f64 / disks as f64,
+        candidate_pairs: sim.contacts().pairs.len(),
+        stage_ns_per_particle_step: StageNs {
+            update_neighbors: stage(t1.update_neighbors, timers0.update_neighbors),
+            compute_contacts: stage(t1.compute_contacts, timers0.compute_contacts),
+            apply_controllers: stage(t1.apply_controllers, timers0.apply_controllers),
+            integrate: stage(t1.integrate, timers0.integrate),
+            measure: stage(t1.measure, timers0.measure),
+        },
+    })
+}
+
+/// Why a benchmark did not finish.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    /// Bad packing or parameters.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The run went unstable.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}

@@ -1,0 +1,108 @@
+//! The linear (PFC-style) contact law with Coulomb slip, as plain functions.
+//!
+//! Normal: `F_n = k_n·δ − c·v_n` for overlap `δ > 0` (compression positive;
+//! `v_n` is the separation speed). The elastic part never pulls; like
+//! LAMMPS' `gran/hooke`, the dashpot is not clipped, so the damped contact
+//! has the textbook restitution `exp(−βπ/sqrt(1−β²))`.
+//!
+//! Tangential: an incremental spring kept as contact history. In 2D the
+//! tangent plane is one line, so the history is the scalar shear force along
+//! the tangent `t = (−n_y, n_x)`; it turns with the contact frame exactly.
+//! Each step it is incremented by `k_s·Δu_t` and capped at `μ·max(F_n, 0)`.
+
+use crate::contact::{Pair, PairForce};
+use crate::math::{Real, Vec2};
+use crate::model::DiskKin;
+
+/// The constants of the law for one step.
+#[derive(Debug, Clone, Copy)]
+pub struct LawParams {
+    /// Normal stiffness (N/m).
+    pub kn: Real,
+    /// Shear stiffness (N/m).
+    pub ks: Real,
+    /// Friction coefficient.
+    pub mu: Real,
+    /// Time step (s).
+    pub dt: Real,
+}
+
+/// Normal force (compression positive) of an overlap `delta` with dashpot
+/// `damp` at separation speed `vn`. Shared by grain and wall contacts.
+#[inline(always)]
+pub fn normal_force(k: Real, delta: Real, damp: Real, vn: Real) -> Real {
+    k * delta - damp * vn
+}
+
+/// Advances the scalar shear spring `hist` (force on the first body along
+/// the tangent) by the tangential relative speed `vt` of the second body
+/// with respect to the first, and caps it at `cap ≥ 0`.
+#[inline(always)]
+pub fn coulomb_shear(hist: Real, vt: Real, ks: Real, dt: Real, cap: Real) -> Real {
+    (hist + ks * dt * vt).clamp(-cap, cap)
+}
+
+/// Evaluates one disk–disk candidate pair. Updates its shear history (the
+/// torques follow from it by [`arm_torques`]) and returns the force on disk
+/// `i`.
+/// Pairs that do not overlap lose their history.
+#[inline(always)]
+pub fn disk_disk(pair: &mut Pair, a: &DiskKin, b: &DiskKin, law: &LawParams) -> PairForce {
+    let (dx, dy) = (b.p.x - a.p.x, b.p.y - a.p.y);
+    let dist2 = dx * dx + dy * dy;
+    let rsum = a.r + b.r;
+    if dist2 >= rsum * rsum {
+        pair.hist = 0.0;
+        return PairForce::default();
+    }
+    let dist = dist2.sqrt();
+    let inv = 1.0 / dist;
+    let (nx, ny) = (dx * inv, dy * inv);
+    let delta = rsum - dist;
+    // Arms from each disk centre to the contact point.
+    let ri = a.r - 0.5 * delta;
+    let rj = b.r - 0.5 * delta;
+    let (dvx, dvy) = (b.v.x - a.v.x, b.v.y - a.v.y);
+    // Relative velocity of b's surface point w.r.t. a's at the contact,
+    // normal and tangential (t = (−n_y, n_x)); ω × (r·n) = r·ω·t.
+    let vn = dvx * nx + dvy * ny;
+    let vt = -dvx * ny + dvy * nx - (ri * a.w + rj * b.w);
+    let fn_ = normal_force(law.kn, delta, pair.damp, vn);
+    let fs = coulomb_shear(pair.hist, vt, law.ks, law.dt, law.mu * fn_.max(0.0));
+    pair.hist = fs;
+    PairForce {
+        f: Vec2::new(-fs * ny - fn_ * nx, fs * nx - fn_ * ny),
+        delta,
+        normal: fn_,
+    }
+}
+
+/// Torques about the two disk centres of a contact with overlap `delta` and
+/// shear force `fs`: each arm `r − δ/2` times `fs` (the normal force passes
+/// through both centres). Both disks turn the same way.
+#[inline(always)]
+pub fn arm_torques(ra: Real, rb: Real, delta: Real, fs: Real) -> (Real, Real) {
+    ((ra - 0.5 * delta) * fs, (rb - 0.5 * delta) * fs)
+}
+
+/// Evaluates a disk against a frictionless wall at signed distance `dist`
+/// from its centre, inward normal `n_in`, wall inward speed `wall_speed`.
+/// Returns the force on the disk and the overlap (0 when apart).
+#[inline(always)]
+pub fn disk_wall(
+    a: &DiskKin,
+    dist: Real,
+    n_in: Vec2,
+    wall_speed: Real,
+    k: Real,
+    damp: Real,
+) -> (Vec2, Real) {
+    let delta = a.r - dist;
+    if delta <= 0.0 {
+        return (Vec2::zeros(), 0.0);
+    }
+    // Separation speed: the disk moving inward, away from the wall, separates.
+    let vn = a.v.dot(&n_in) - wall_speed;
+    let fn_ = normal_force(k, delta, damp, vn);
+    (fn_ * n_in, delta)
+}

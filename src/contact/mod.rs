@@ -1,0 +1,344 @@
+//! Contacts: the Verlet list of candidate disk pairs (sorted by pair key,
+//! with their shear history), the disk–wall candidates, the forces of the
+//! current step, and per-disk index lists that let each grain gather its
+//! forces in a fixed order, so any thread count gives the same bits.
+
+pub mod law;
+
+use crate::math::{Real, Vec2};
+use crate::model::DiskKin;
+use law::LawParams;
+
+/// A candidate pair of disks `i < j` of different grains, with its history.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pair {
+    /// First disk.
+    pub i: u32,
+    /// Second disk.
+    pub j: u32,
+    /// Normal dashpot coefficient (N·s/m), mixed once for the pair.
+    pub damp: Real,
+    /// Shear spring force on disk `i` along the tangent `t = (−n_y, n_x)`
+    /// of the normal `n` from `i` to `j` (N): the contact history.
+    pub hist: Real,
+}
+
+impl Pair {
+    /// Sort key.
+    #[inline(always)]
+    pub fn key(&self) -> u64 {
+        ((self.i as u64) << 32) | self.j as u64
+    }
+}
+
+/// Result of one pair in one step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PairForce {
+    /// Force on disk `i` (N); disk `j` gets the opposite.
+    pub f: Vec2,
+    /// Overlap (m), 0 when apart.
+    pub delta: Real,
+    /// Normal force, compression positive, dashpot included (N).
+    pub normal: Real,
+}
+
+/// The summed contact load on one disk in one step: force and torque about
+/// the disk centre, pair contributions in increasing pair order, then walls.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DiskLoad {
+    /// Force (N).
+    pub f: Vec2,
+    /// Torque about the disk centre (N·m).
+    pub t: Real,
+}
+
+/// A candidate contact of a disk with a wall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallCandidate {
+    /// The disk.
+    pub disk: u32,
+    /// Wall index (see `WallSide`).
+    pub wall: u32,
+    /// Normal dashpot coefficient (N·s/m).
+    pub damp: Real,
+}
+
+/// Contact storage, rebuilt with the neighbour list.
+#[derive(Debug, Clone, Default)]
+pub struct Contacts {
+    /// Candidate pairs, sorted by `(i, j)`.
+    pub pairs: Vec<Pair>,
+    /// Forces of the current step, one per pair.
+    pub forces: Vec<PairForce>,
+    /// Per disk `d`, `disk_pairs[disk_pair_start[d]..disk_pair_start[d+1]]`
+    /// lists `pair << 1 | side` (side 1 when `d` is the pair's `j`), in
+    /// increasing pair order.
+    pub disk_pair_start: Vec<u32>,
+    /// See `disk_pair_start`.
+    pub disk_pairs: Vec<u32>,
+    /// Disk–wall candidates, sorted by disk.
+    pub walls: Vec<WallCandidate>,
+    /// Force on the disk and overlap of each wall candidate this step.
+    pub wall_forces: Vec<(Vec2, Real)>,
+    /// Per disk, its wall candidates `wall_start[d]..wall_start[d+1]`.
+    pub wall_start: Vec<u32>,
+    /// Per disk, the summed load of this step.
+    pub loads: Vec<DiskLoad>,
+    /// Evaluation blocks: disks `block_disk[b]..block_disk[b+1]` and the
+    /// pairs whose first disk lies in them, `block_pair[b]..block_pair[b+1]`.
+    block_disk: Vec<u32>,
+    block_pair: Vec<u32>,
+    /// Per block, the later-block disks its pairs touched this step.
+    boundary: Vec<Vec<u32>>,
+    cursor: Vec<u32>,
+}
+
+impl Contacts {
+    /// Replaces the candidate pairs by `fresh` (sorted, zero history),
+    /// carrying the history of pairs present in both lists, and rebuilds the
+    /// per-disk index lists for `n_disks` disks.
+    pub fn merge_pairs(&mut self, fresh: &mut Vec<Pair>, n_disks: usize) {
+        let mut old = 0;
+        for p in fresh.iter_mut() {
+            let key = p.key();
+            while old < self.pairs.len() && self.pairs[old].key() < key {
+                old += 1;
+            }
+            if old < self.pairs.len() && self.pairs[old].key() == key {
+                p.hist = self.pairs[old].hist;
+            }
+        }
+        std::mem::swap(&mut self.pairs, fresh);
+        self.forces.clear();
+        self.forces.resize(self.pairs.len(), PairForce::default());
+
+        // Counting sort of pair ends per disk; pairs are visited in order, so
+        // each disk's list is in increasing pair order.
+        self.disk_pair_start.clear();
+        self.disk_pair_start.resize(n_disks + 1, 0);
+        for p in &self.pairs {
+            self.disk_pair_start[p.i as usize + 1] += 1;
+            self.disk_pair_start[p.j as usize + 1] += 1;
+        }
+        for d in 0..n_disks {
+            self.disk_pair_start[d + 1] += self.disk_pair_start[d];
+        }
+        self.disk_pairs.clear();
+        self.disk_pairs.resize(2 * self.pairs.len(), 0);
+        self.loads.clear();
+        self.loads.resize(n_disks, DiskLoad::default());
+        let cursor = &mut self.cursor;
+        cursor.clear();
+        cursor.extend_from_slice(&self.disk_pair_start[..n_disks]);
+        for (k, p) in self.pairs.iter().enumerate() {
+            let k = k as u32;
+            let ci = &mut cursor[p.i as usize];
+            self.disk_pairs[*ci as usize] = k << 1;
+            *ci += 1;
+            let cj = &mut cursor[p.j as usize];
+            self.disk_pairs[*cj as usize] = (k << 1) | 1;
+            *cj += 1;
+        }
+    }
+
+    /// Splits the disks into `blocks` contiguous evaluation blocks (call
+    /// after `merge_pairs`). Results do not depend on the blocking.
+    pub fn set_blocks(&mut self, blocks: usize) {
+        let n = self.loads.len();
+        let nb = blocks.clamp(1, n.max(1));
+        self.block_disk.clear();
+        self.block_pair.clear();
+        for b in 0..=nb {
+            let d = (b * n / nb) as u32;
+            self.block_disk.push(d);
+            self.block_pair
+                .push(self.pairs.partition_point(|p| p.i < d) as u32);
+        }
+        self.boundary.resize_with(nb, Vec::new);
+    }
+
+    /// Evaluates the contact law on every candidate pair and sums the load
+    /// of every disk, pair contributions in increasing pair order — on
+    /// `parallel` blocks when asked, with bit-identical results. Returns
+    /// whether any overlap exceeds the smaller disk radius.
+    ///
+    /// Each block scatters its pairs into its own disks. A pair whose second
+    /// disk lies in a later block only marks that disk; marked disks are then
+    /// re-summed from the stored forces by [`Contacts::gather`], which adds
+    /// in the same order as one serial scatter. Pairs not in touch add
+    /// exact zeros and change no sum, so they mark nothing.
+    pub fn evaluate(&mut self, kin: &[DiskKin], law: &LawParams, parallel: bool) -> bool {
+        let nb = self.block_disk.len() - 1;
+        let deep = eval_blocks(
+            Blocks {
+                disk: &self.block_disk,
+                pair: &self.block_pair,
+            },
+            0,
+            nb,
+            &mut self.pairs,
+            &mut self.forces,
+            &mut self.loads,
+            &mut self.boundary[..nb],
+            kin,
+            law,
+            parallel,
+        );
+        for b in 0..nb {
+            for k in 0..self.boundary[b].len() {
+                let d = self.boundary[b][k] as usize;
+                self.loads[d] = self.gather(d, kin);
+            }
+        }
+        deep
+    }
+
+    /// Replaces the wall candidates (sorted by disk) and their index.
+    pub fn set_walls(&mut self, fresh: &mut Vec<WallCandidate>, n_disks: usize) {
+        std::mem::swap(&mut self.walls, fresh);
+        self.wall_forces.clear();
+        self.wall_forces
+            .resize(self.walls.len(), (Vec2::zeros(), 0.0));
+        self.wall_start.clear();
+        self.wall_start.resize(n_disks + 1, 0);
+        for c in &self.walls {
+            self.wall_start[c.disk as usize + 1] += 1;
+        }
+        for d in 0..n_disks {
+            self.wall_start[d + 1] += self.wall_start[d];
+        }
+    }
+
+    /// The load of disk `d` gathered from the stored pair forces, in
+    /// increasing pair order — the same sum, bit for bit, as scattering the
+    /// pairs in order (`a − b` is `a + (−b)` in IEEE arithmetic).
+    #[inline(always)]
+    pub fn gather(&self, d: usize, kin: &[DiskKin]) -> DiskLoad {
+        let mut l = DiskLoad::default();
+        let (lo, hi) = (
+            self.disk_pair_start[d] as usize,
+            self.disk_pair_start[d + 1] as usize,
+        );
+        for &e in &self.disk_pairs[lo..hi] {
+            let k = (e >> 1) as usize;
+            let (p, pf) = (&self.pairs[k], &self.forces[k]);
+            if pf.delta <= 0.0 {
+                continue;
+            }
+            let (ti, tj) =
+                law::arm_torques(kin[p.i as usize].r, kin[p.j as usize].r, pf.delta, p.hist);
+            if e & 1 == 0 {
+                l.f += pf.f;
+                l.t += ti;
+            } else {
+                l.f -= pf.f;
+                l.t += tj;
+            }
+        }
+        l
+    }
+
+    /// Number of disk pairs in contact (overlap > 0) this step.
+    pub fn active_pairs(&self) -> usize {
+        self.forces.iter().filter(|f| f.delta > 0.0).count()
+    }
+
+    /// Bytes held by contact storage.
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.pairs.capacity() * size_of::<Pair>()
+            + self.forces.capacity() * size_of::<PairForce>()
+            + (self.disk_pair_start.capacity()
+                + self.disk_pairs.capacity()
+                + self.wall_start.capacity())
+                * 4
+            + self.walls.capacity() * size_of::<WallCandidate>()
+            + self.wall_forces.capacity() * size_of::<(Vec2, Real)>()
+            + self.loads.capacity() * size_of::<DiskLoad>()
+            + self.cursor.capacity() * 4
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Blocks<'a> {
+    disk: &'a [u32],
+    pair: &'a [u32],
+}
+
+#[allow(clippy::too_many_arguments)]
+fn eval_blocks(
+    blocks: Blocks,
+    lo: usize,
+    hi: usize,
+    pairs: &mut [Pair],
+    forces: &mut [PairForce],
+    loads: &mut [DiskLoad],
+    boundary: &mut [Vec<u32>],
+    kin: &[DiskKin],
+    law: &LawParams,
+    parallel: bool,
+) -> bool {
+    if hi - lo == 1 {
+        return eval_block(
+            blocks.disk[lo] as usize,
+            blocks.disk[hi] as usize,
+            pairs,
+            forces,
+            loads,
+            &mut boundary[0],
+            kin,
+            law,
+        );
+    }
+    let mid = (lo + hi) / 2;
+    let (pa, pb) = pairs.split_at_mut((blocks.pair[mid] - blocks.pair[lo]) as usize);
+    let (fa, fb) = forces.split_at_mut((blocks.pair[mid] - blocks.pair[lo]) as usize);
+    let (la, lb) = loads.split_at_mut((blocks.disk[mid] - blocks.disk[lo]) as usize);
+    let (ba, bb) = boundary.split_at_mut(mid - lo);
+    let mut left = move || eval_blocks(blocks, lo, mid, pa, fa, la, ba, kin, law, parallel);
+    let mut right = move || eval_blocks(blocks, mid, hi, pb, fb, lb, bb, kin, law, parallel);
+    if parallel {
+        let (a, b) = rayon::join(left, right);
+        a || b
+    } else {
+        let a = left();
+        right() || a
+    }
+}
+
+/// One block: disks `d0..d1` (`loads` starts at `d0`) and their pairs.
+#[allow(clippy::too_many_arguments)]
+fn eval_block(
+    d0: usize,
+    d1: usize,
+    pairs: &mut [Pair],
+    forces: &mut [PairForce],
+    loads: &mut [DiskLoad],
+    boundary: &mut Vec<u32>,
+    kin: &[DiskKin],
+    law: &LawParams,
+) -> bool {
+    boundary.clear();
+    loads.fill(DiskLoad::default());
+    let mut deep = false;
+    for (p, f) in pairs.iter_mut().zip(forces.iter_mut()) {
+        let (i, j) = (p.i as usize, p.j as usize);
+        let (a, b) = (&kin[i], &kin[j]);
+        *f = law::disk_disk(p, a, b, law);
+        if f.delta > 0.0 {
+            deep |= f.delta > a.r.min(b.r);
+            let (ti, tj) = law::arm_torques(a.r, b.r, f.delta, p.hist);
+            let li = &mut loads[i - d0];
+            li.f += f.f;
+            li.t += ti;
+            if j < d1 {
+                let lj = &mut loads[j - d0];
+                lj.f -= f.f;
+                lj.t += tj;
+            } else {
+                boundary.push(p.j);
+            }
+        }
+    }
+    deep
+}

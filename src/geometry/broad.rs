@@ -1,0 +1,184 @@
+//! Broad phase: a uniform cell grid (cell ≥ largest disk diameter + skin)
+//! that finds every disk pair closer than the skin, never testing all pairs.
+//! The grid and scratch buffers are reused across rebuilds.
+
+use crate::contact::{Pair, WallCandidate};
+use crate::math::{Real, Vec2};
+use crate::model::{DiskKin, Walls};
+
+/// Reusable cell grid and scratch space.
+#[derive(Debug, Clone, Default)]
+pub struct BroadPhase {
+    cell_start: Vec<u32>,
+    cell_items: Vec<u32>,
+    cell_of: Vec<u32>,
+    near: Vec<u32>,
+}
+
+impl BroadPhase {
+    /// Appends to `out` (cleared first), sorted by `(i, j)`, every pair of
+    /// disks `i < j` of different grains whose gap is below `skin`. `damp`
+    /// gives the dashpot coefficient of a new pair.
+    pub fn find_pairs(
+        &mut self,
+        kin: &[DiskKin],
+        grain_of: &[u32],
+        skin: Real,
+        damp: impl Fn(usize, usize) -> Real,
+        out: &mut Vec<Pair>,
+    ) {
+        out.clear();
+        let n = kin.len();
+        if n < 2 {
+            return;
+        }
+        let mut lo = Vec2::repeat(Real::INFINITY);
+        let mut hi = Vec2::repeat(Real::NEG_INFINITY);
+        let mut rmax: Real = 0.0;
+        for k in kin {
+            lo = lo.inf(&k.p);
+            hi = hi.sup(&k.p);
+            rmax = rmax.max(k.r);
+        }
+        let span = hi - lo;
+        // Cell at least one largest diameter + skin; coarser if the grid would
+        // have far more cells than disks (sparse, spread-out scenes).
+        let mut cell = 2.0 * rmax + skin;
+        let min_cell = ((span.x.max(cell) * span.y.max(cell)) / (4.0 * n as Real)).sqrt();
+        cell = cell.max(min_cell);
+        let nx = ((span.x / cell) as usize + 1).max(1);
+        let ny = ((span.y / cell) as usize + 1).max(1);
+        let ncell = nx * ny;
+
+        self.cell_start.clear();
+        self.cell_start.resize(ncell + 1, 0);
+        self.cell_of.clear();
+        for k in kin {
+            let cx = (((k.p.x - lo.x) / cell) as usize).min(nx - 1);
+            let cy = (((k.p.y - lo.y) / cell) as usize).min(ny - 1);
+            let c = (cy * nx + cx) as u32;
+            self.cell_of.push(c);
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..ncell {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.cell_items.clear();
+        self.cell_items.resize(n, 0);
+        {
+            let mut fill = self.cell_start.clone();
+            for (d, &c) in self.cell_of.iter().enumerate() {
+                self.cell_items[fill[c as usize] as usize] = d as u32;
+                fill[c as usize] += 1;
+            }
+        }
+
+        for i in 0..n {
+            let a = kin[i];
+            let c = self.cell_of[i] as usize;
+            let (cx, cy) = (c % nx, c / nx);
+            self.near.clear();
+            for yy in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
+                for xx in cx.saturating_sub(1)..=(cx + 1).min(nx - 1) {
+                    let cc = yy * nx + xx;
+                    for &j in &self.cell_items
+                        [self.cell_start[cc] as usize..self.cell_start[cc + 1] as usize]
+                    {
+                        if (j as usize) <= i || grain_of[j as usize] == grain_of[i] {
+                            continue;
+                        }
+                        let b = kin[j as usize];
+                        let reach = a.r + b.r + skin;
+                        if (b.p - a.p).norm_squared() < reach * reach {
+                            self.near.push(j);
+                        }
+                    }
+                }
+            }
+            self.near.sort_unstable();
+            for &j in &self.near {
+                out.push(Pair {
+                    i: i as u32,
+                    j,
+                    damp: damp(i, j as usize),
+                    hist: 0.0,
+                });
+            }
+        }
+    }
+
+    /// Bytes held by the grid and scratch buffers.
+    pub fn heap_bytes(&self) -> usize {
+        (self.cell_start.capacity()
+            + self.cell_items.capacity()
+            + self.cell_of.capacity()
+            + self.near.capacity())
+            * 4
+    }
+}
+
+/// Appends to `out` (cleared first) every disk whose gap to a wall is below
+/// `skin`, sorted by disk then wall.
+pub fn find_wall_candidates(
+    kin: &[DiskKin],
+    walls: &Walls,
+    skin: Real,
+    damp: impl Fn(usize) -> Real,
+    out: &mut Vec<WallCandidate>,
+) {
+    out.clear();
+    for (d, k) in kin.iter().enumerate() {
+        for w in 0..4 {
+            if walls.distance(w, k.p) - k.r < skin {
+                out.push(WallCandidate {
+                    disk: d as u32,
+                    wall: w as u32,
+                    damp: damp(d),
+                });
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_finds_exactly_the_brute_force_pairs() {
+        // A deterministic scatter of disks of three sizes.
+        let mut kin = Vec::new();
+        let mut s: u64 = 7;
+        for _ in 0..400 {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let x = (s >> 11) as Real / (1u64 << 53) as Real;
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let y = (s >> 11) as Real / (1u64 << 53) as Real;
+            let r = [0.01, 0.02, 0.05][(s % 3) as usize];
+            kin.push(DiskKin {
+                p: Vec2::new(x, y),
+                r,
+                ..Default::default()
+            });
+        }
+        let grain: Vec<u32> = (0..400).map(|d| d / 2).collect();
+        let mut bp = BroadPhase::default();
+        let mut got = Vec::new();
+        bp.find_pairs(&kin, &grain, 0.005, |_, _| 0.0, &mut got);
+        let mut want = Vec::new();
+        for i in 0..400 {
+            for j in i + 1..400 {
+                let reach = kin[i].r + kin[j].r + 0.005;
+                if grain[i] != grain[j] && (kin[j].p - kin[i].p).norm_squared() < reach * reach {
+                    want.push((i as u32, j as u32));
+                }
+            }
+        }
+        let got: Vec<(u32, u32)> = got.iter().map(|p| (p.i, p.j)).collect();
+        assert_eq!(got, want);
+    }
+}

@@ -1,0 +1,126 @@
+//! Integration: each grain gathers the forces of its member disks' contacts
+//! in a fixed order, adds gravity and local non-viscous damping, and takes a
+//! leapfrog (central-difference) step; then every disk is placed from its
+//! grain. Only this module knows that grains are clumps.
+
+use crate::contact::DiskLoad;
+use crate::math::{cross, rotate, sign0, spin_velocity, Real, Vec2};
+use crate::model::{DiskKin, GrainState};
+
+/// Read-only grain data the integrator needs.
+#[derive(Clone, Copy)]
+pub struct GrainConsts<'a> {
+    /// Mass (kg).
+    pub mass: &'a [Real],
+    /// 1/mass (0 for kinematic grains, which therefore keep their velocity).
+    pub inv_mass: &'a [Real],
+    /// 1/inertia (0 for kinematic grains).
+    pub inv_inertia: &'a [Real],
+    /// Member disk ranges.
+    pub disk_start: &'a [u32],
+}
+
+/// The per-step constants of the integrator.
+#[derive(Clone, Copy)]
+pub struct StepConsts {
+    /// Time step (s).
+    pub dt: Real,
+    /// Gravity (m/s²).
+    pub gravity: Vec2,
+    /// Local damping `alpha`.
+    pub alpha: Real,
+}
+
+/// The resultant force and torque (about the centre of mass) of the contact
+/// loads on grain `g`, whose state is `s`. Gravity is not included.
+#[inline(always)]
+pub fn contact_resultant(
+    g: usize,
+    s: &GrainState,
+    disk_start: &[u32],
+    offset: &[Vec2],
+    loads: &[DiskLoad],
+) -> (Vec2, Real) {
+    let (d0, d1) = (disk_start[g] as usize, disk_start[g + 1] as usize);
+    if d1 - d0 == 1 {
+        return (loads[d0].f, loads[d0].t);
+    }
+    let mut f = Vec2::zeros();
+    let mut t = 0.0;
+    for d in d0..d1 {
+        let l = loads[d];
+        f += l.f;
+        t += l.t + cross(rotate(s.cos, s.sin, offset[d]), l.f);
+    }
+    (f, t)
+}
+
+/// Local non-viscous damping of one degree of freedom: `F − α·|F|·sign(v)`.
+#[inline(always)]
+fn damped(f: Real, v: Real, alpha: Real) -> Real {
+    f - alpha * f.abs() * sign0(v)
+}
+
+/// Integrates the grains `first..first+states.len()` from their disks'
+/// loads, then places their disks (`kin` starts at the range's first disk;
+/// `offset` and `loads` are indexed by global disk). Returns the
+/// first grain whose state became non-finite (or `u32::MAX`) and the largest
+/// squared disk displacement since the last neighbour build.
+pub fn integrate_grains(
+    first: usize,
+    states: &mut [GrainState],
+    kin: &mut [DiskKin],
+    c: GrainConsts,
+    offset: &[Vec2],
+    loads: &[DiskLoad],
+    k: StepConsts,
+) -> (u32, Real) {
+    let mut bad = u32::MAX;
+    let mut worst: Real = 0.0;
+    let d_base = c.disk_start[first] as usize;
+    for (o, s) in states.iter_mut().enumerate() {
+        let g = first + o;
+        let (mut f, mut t) = contact_resultant(g, s, c.disk_start, offset, loads);
+        f += c.mass[g] * k.gravity;
+        if k.alpha != 0.0 {
+            f = Vec2::new(damped(f.x, s.vel.x, k.alpha), damped(f.y, s.vel.y, k.alpha));
+            t = damped(t, s.omega, k.alpha);
+        }
+        s.vel += (k.dt * c.inv_mass[g]) * f;
+        s.omega += k.dt * c.inv_inertia[g] * t;
+        s.pos += k.dt * s.vel;
+        s.theta += k.dt * s.omega;
+        let (d0, d1) = (c.disk_start[g] as usize, c.disk_start[g + 1] as usize);
+        if d1 - d0 == 1 {
+            let kd = &mut kin[d0 - d_base];
+            kd.p = s.pos;
+            kd.v = s.vel;
+            kd.w = s.omega;
+            worst = worst.max((kd.p - kd.p0).norm_squared());
+        } else {
+            if s.omega != 0.0 {
+                (s.sin, s.cos) = s.theta.sin_cos();
+            }
+            for d in d0..d1 {
+                let kd = &mut kin[d - d_base];
+                place(kd, s, offset[d]);
+                worst = worst.max((kd.p - kd.p0).norm_squared());
+            }
+        }
+        if !(s.pos.x + s.pos.y + s.vel.x + s.vel.y + s.omega + s.theta).is_finite()
+            && bad == u32::MAX
+        {
+            bad = g as u32;
+        }
+    }
+    (bad, worst)
+}
+
+/// Puts a disk at its place on its grain.
+#[inline(always)]
+pub fn place(kd: &mut DiskKin, s: &GrainState, off: Vec2) {
+    let arm = rotate(s.cos, s.sin, off);
+    kd.p = s.pos + arm;
+    kd.v = s.vel + spin_velocity(s.omega, arm);
+    kd.w = s.omega;
+}

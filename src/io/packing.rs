@@ -1,0 +1,184 @@
+//! Packing files (SPEC §8): a CSV with header `x,y,r` (metres), optionally a
+//! fourth column `grain` grouping disks into clumps, and the box in a
+//! sidecar `NAME.box` holding `xmin xmax ymin ymax`. Every malformed line is
+//! reported with its file and line number.
+
+use crate::error::InputError;
+use crate::math::{Real, Vec2};
+use crate::model::{DiskShape, Walls};
+use crate::scene::GrainSpec;
+use std::path::{Path, PathBuf};
+
+/// A packing read from disk.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Packing {
+    /// Disks: centre, radius and grain label (the line number when the file
+    /// has no `grain` column).
+    pub disks: Vec<(Vec2, Real, u64)>,
+    /// The box `[xmin, xmax, ymin, ymax]`, if a `.box` file was found.
+    pub bounds: Option<[Real; 4]>,
+}
+
+fn file_err(path: &Path, line: Option<usize>, message: impl Into<String>) -> InputError {
+    InputError::File {
+        path: path.to_path_buf(),
+        line,
+        message: message.into(),
+    }
+}
+
+/// The sidecar box path of a packing: `NAME.csv` → `NAME.box`.
+pub fn box_path(csv: &Path) -> PathBuf {
+    csv.with_extension("box")
+}
+
+impl Packing {
+    /// Reads `path` and, when present, its `.box` sidecar (`require_box`
+    /// makes a missing one an error).
+    pub fn read(path: &Path, require_box: bool) -> Result<Packing, InputError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| file_err(path, None, format!("cannot read: {e}")))?;
+        let mut lines = text.lines().enumerate();
+        let (_, header) = lines
+            .next()
+            .ok_or_else(|| file_err(path, Some(1), "empty file; expected the header `x,y,r`"))?;
+        let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+        let with_grain = match cols.as_slice() {
+            ["x", "y", "r"] => false,
+            ["x", "y", "r", "grain"] => true,
+            _ => {
+                return Err(file_err(
+                    path,
+                    Some(1),
+                    format!("header is `{header}`; expected `x,y,r` or `x,y,r,grain`"),
+                ))
+            }
+        };
+        let want = if with_grain { 4 } else { 3 };
+        let mut disks = Vec::new();
+        for (k, line) in lines {
+            let ln = k + 1;
+            if line.trim().is_empty() {
+                continue;
+            }
+            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            if fields.len() != want {
+                return Err(file_err(
+                    path,
+                    Some(ln),
+                    format!("{} fields; expected {want}", fields.len()),
+                ));
+            }
+            let num = |i: usize, name: &str| -> Result<Real, InputError> {
+                let v: Real = fields[i].parse().map_err(|_| {
+                    file_err(
+                        path,
+                        Some(ln),
+                        format!("{name} = `{}` is not a number", fields[i]),
+                    )
+                })?;
+                if !v.is_finite() {
+                    return Err(file_err(
+                        path,
+                        Some(ln),
+                        format!("{name} = {v} is not finite"),
+                    ));
+                }
+                Ok(v)
+            };
+            let (x, y, r) = (num(0, "x")?, num(1, "y")?, num(2, "r")?);
+            if r <= 0.0 {
+                return Err(file_err(
+                    path,
+                    Some(ln),
+                    format!("r = {r}: radius must be > 0 (m)"),
+                ));
+            }
+            let grain = if with_grain {
+                fields[3].parse::<u64>().map_err(|_| {
+                    file_err(
+                        path,
+                        Some(ln),
+                        format!("grain = `{}` is not a whole number >= 0", fields[3]),
+                    )
+                })?
+            } else {
+                ln as u64
+            };
+            disks.push((Vec2::new(x, y), r, grain));
+        }
+        if disks.is_empty() {
+            return Err(file_err(path, None, "no disks after the header"));
+        }
+        let bp = box_path(path);
+        let bounds = if bp.exists() {
+            Some(read_box(&bp)?)
+        } else if require_box {
+            return Err(file_err(
+                &bp,
+                None,
+                "missing: a packing needs its box file `xmin xmax ymin ymax`",
+            ));
+        } else {
+            None
+        };
+        Ok(Packing { disks, bounds })
+    }
+
+    /// Groups the disks into grains by label, in order of first appearance.
+    pub fn grains(&self) -> Vec<GrainSpec> {
+        let mut order: Vec<u64> = Vec::new();
+        let mut index = std::collections::BTreeMap::new();
+        let mut members: Vec<Vec<DiskShape>> = Vec::new();
+        for &(p, r, g) in &self.disks {
+            let k = *index.entry(g).or_insert_with(|| {
+                order.push(g);
+                members.push(Vec::new());
+                members.len() - 1
+            });
+            members[k].push(DiskShape {
+                offset: p,
+                radius: r,
+            });
+        }
+        members
+            .into_iter()
+            .map(GrainSpec::from_world_disks)
+            .collect()
+    }
+
+    /// Fixed walls on the box.
+    pub fn walls(&self) -> Option<Walls> {
+        self.bounds.and_then(|b| Walls::new(b).ok())
+    }
+}
+
+/// Reads a `.box` file: four numbers `xmin xmax ymin ymax`.
+pub fn read_box(path: &Path) -> Result<[Real; 4], InputError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| file_err(path, None, format!("cannot read: {e}")))?;
+    let nums: Vec<&str> = text.split_whitespace().collect();
+    if nums.len() != 4 {
+        return Err(file_err(
+            path,
+            Some(1),
+            format!("{} numbers; expected 4: xmin xmax ymin ymax", nums.len()),
+        ));
+    }
+    let mut b = [0.0; 4];
+    for (k, s) in nums.iter().enumerate() {
+        b[k] = s
+            .parse::<Real>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| file_err(path, Some(1), format!("`{s}` is not a finite number")))?;
+    }
+    if b[1] <= b[0] || b[3] <= b[2] {
+        return Err(file_err(
+            path,
+            Some(1),
+            format!("box {b:?} needs xmin < xmax and ymin < ymax"),
+        ));
+    }
+    Ok(b)
+}

@@ -1,0 +1,112 @@
+//! Measurements of a sample: wall stresses, the Love–Weber average stress
+//! tensor, void ratio, coordination number, unbalanced-force ratio and
+//! energies. All are compression-positive and computed from the state of
+//! the last step; none is needed by the step itself.
+
+use crate::math::{Mat2, Real};
+use crate::model::WallSide;
+use crate::sim::Simulation;
+
+/// Stresses on the four walls `[left, right, bottom, top]` (Pa), if any.
+pub fn wall_stresses(sim: &Simulation) -> Option<[Real; 4]> {
+    let t = sim.params().thickness;
+    sim.walls().map(|w| WallSide::ALL.map(|s| w.stress(s, t)))
+}
+
+/// Love–Weber average stress of the grains over `area` (m², box area when
+/// `None`): `σ = −(1/(A·t)) Σ_grains Σ_contacts (x_c − X_g) ⊗ f_c`, wall
+/// contacts included. Compression positive; symmetric at equilibrium.
+pub fn stress_tensor(sim: &Simulation, area: Option<Real>) -> Option<Mat2> {
+    let area = area.or_else(|| sim.walls().map(|w| w.area()))?;
+    let states = &sim.grains().state;
+    let mut s = Mat2::zeros();
+    for c in sim.pair_contacts() {
+        let l = states[c.grain_b as usize].pos - states[c.grain_a as usize].pos;
+        s += l * c.force_on_a.transpose();
+    }
+    let contacts = sim.contacts();
+    let disks = sim.disks();
+    let walls = sim.walls()?;
+    for (w, f) in contacts.walls.iter().zip(&contacts.wall_forces) {
+        if f.1 > 0.0 {
+            let d = w.disk as usize;
+            let n_in = WallSide::from_index(w.wall as usize).inward();
+            // The contact point on the wall plane.
+            let p = disks.kin[d].p;
+            let point = p - walls.distance(w.wall as usize, p) * n_in;
+            let arm = point - states[disks.grain[d] as usize].pos;
+            s += arm * f.0.transpose();
+        }
+    }
+    Some(-s / (area * sim.params().thickness))
+}
+
+/// Mean stress `p = (σ_xx + σ_yy)/2` and deviator `q = (σ_yy − σ_xx)/2` of
+/// a stress tensor (SPEC §6 sign convention).
+pub fn p_q(s: &Mat2) -> (Real, Real) {
+    (0.5 * (s[(0, 0)] + s[(1, 1)]), 0.5 * (s[(1, 1)] - s[(0, 0)]))
+}
+
+/// Void ratio `(A_box − A_solid)/A_solid` with the grains' true areas.
+pub fn void_ratio(sim: &Simulation) -> Option<Real> {
+    let solid: Real = sim.grains().area.iter().sum();
+    sim.walls().map(|w| (w.area() - solid) / solid)
+}
+
+/// Coordination of a sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coordination {
+    /// `Z = 2·(grain pairs in contact)/grains`; a pair touching at several
+    /// points counts once.
+    pub z: Real,
+    /// Grain pairs in contact.
+    pub grain_contacts: usize,
+    /// Disk–disk contact points (several per grain pair for clumps).
+    pub contact_points: usize,
+}
+
+/// Coordination number and contact counts.
+pub fn coordination(sim: &Simulation) -> Coordination {
+    let mut pairs: Vec<(u32, u32)> = sim
+        .pair_contacts()
+        .map(|c| (c.grain_a.min(c.grain_b), c.grain_a.max(c.grain_b)))
+        .collect();
+    let contact_points = pairs.len();
+    pairs.sort_unstable();
+    pairs.dedup();
+    let n = sim.grains().len().max(1);
+    Coordination {
+        z: 2.0 * pairs.len() as Real / n as Real,
+        grain_contacts: pairs.len(),
+        contact_points,
+    }
+}
+
+/// Unbalanced-force ratio: mean |resultant force| over free grains divided
+/// by mean |contact force| over touching contacts (walls included). Zero
+/// when nothing touches.
+pub fn unbalanced_force_ratio(sim: &Simulation) -> Real {
+    let g = sim.grains();
+    let (mut sum_f, mut n_g) = (0.0, 0usize);
+    for k in 0..g.len() {
+        if !g.kinematic[k] {
+            sum_f += sim.unbalanced_force(k).norm();
+            n_g += 1;
+        }
+    }
+    let (mut sum_c, mut n_c) = (0.0, 0usize);
+    for c in sim.pair_contacts() {
+        sum_c += c.force_on_a.norm();
+        n_c += 1;
+    }
+    for f in &sim.contacts().wall_forces {
+        if f.1 > 0.0 {
+            sum_c += f.0.norm();
+            n_c += 1;
+        }
+    }
+    if n_c == 0 || n_g == 0 || sum_c == 0.0 {
+        return 0.0;
+    }
+    (sum_f / n_g as Real) / (sum_c / n_c as Real)
+}

@@ -1,0 +1,212 @@
+//! Every tunable of the engine in one `Copy` struct. Each field states its
+//! default (SPEC §1), its SI unit, and what goes wrong when it is too big or
+//! too small. Parameters are validated once, when a simulation is built.
+
+use crate::error::InputError;
+use crate::math::{Real, Vec2};
+
+/// How the mass, centroid and polar inertia of a clump are computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MassModel {
+    /// `m = rho·t·A_union`, centroid and inertia of the union of the member
+    /// disks (overlaps counted once). Exact to round-off.
+    #[default]
+    Exact,
+    /// The paper's Eq. 1: every disk gets `rho_d = rho·A_p/ΣA_d`; mass,
+    /// centroid and inertia are summed over disks, overlaps counted twice.
+    /// Preserves mass, not the centroid or the inertia.
+    Paper,
+}
+
+/// Optional viscous damping of the normal contact force.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum NormalDamping {
+    /// No viscous damping (default).
+    #[default]
+    None,
+    /// Fraction of critical damping `beta` in [0, 1): the dashpot is
+    /// `c = 2·beta·sqrt(m_eff·k)`; restitution `exp(−beta·π/sqrt(1−beta²))`.
+    Beta(Real),
+    /// The LAMMPS convention: `c = m_eff·gamma_n` (1/s).
+    GammaN(Real),
+}
+
+impl NormalDamping {
+    /// The dashpot coefficient (N·s/m) of a contact of stiffness `k` between
+    /// bodies of effective mass `m_eff`.
+    pub fn coefficient(self, m_eff: Real, k: Real) -> Real {
+        match self {
+            NormalDamping::None => 0.0,
+            NormalDamping::Beta(b) => 2.0 * b * (m_eff * k).sqrt(),
+            NormalDamping::GammaN(g) => m_eff * g,
+        }
+    }
+}
+
+/// How the time step is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimeStep {
+    /// `dt = factor · min tc`, refreshed every `Params::dt_refresh` steps.
+    /// `factor` default 0.8 (paper); above ~2 leapfrog is unstable.
+    Auto {
+        /// Safety factor on the critical step.
+        factor: Real,
+        /// Which critical-step bound.
+        mode: DtMode,
+    },
+    /// A fixed step (s), e.g. to reproduce another code's run.
+    Fixed(Real),
+}
+
+/// Which bound on the critical time step (SPEC §1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DtMode {
+    /// Per clump: `tc = min(sqrt(m/K_t), sqrt(I/K_r))` (the paper's fix).
+    #[default]
+    Clump,
+    /// Per disk, the paper's over-conservative Eq. 2: scaled disk mass
+    /// against the disk's own contact stiffness.
+    Disk,
+}
+
+/// All engine parameters. `Params::default()` gives SPEC §1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Params {
+    /// Grain density (kg/m³). Default 2650 (quartz).
+    pub density: Real,
+    /// Out-of-plane thickness (m). Default 1. Masses and stresses scale with it.
+    pub thickness: Real,
+    /// Normal contact stiffness between grains (N/m). Default 1e8. Stiffer
+    /// means smaller overlaps but a smaller time step (dt ∝ 1/sqrt(k_n)).
+    pub kn: Real,
+    /// Tangential (shear) stiffness (N/m). Default 0.5·k_n.
+    pub ks: Real,
+    /// Coulomb friction coefficient between grains. Default 0.25 (14°). Zero
+    /// gives frictionless grains; large values make contacts stick.
+    pub mu: Real,
+    /// Viscous normal damping of grain contacts and wall contacts. Default none.
+    pub damping: NormalDamping,
+    /// Normal stiffness of the walls (N/m). Default 0.1·k_n (paper). Walls are
+    /// frictionless.
+    pub k_wall: Real,
+    /// Local non-viscous (Cundall) damping `alpha` in [0, 1). Default 0.7 for
+    /// quasi-static work; 0 for dynamics. Near 1 the grains barely move.
+    pub local_damping: Real,
+    /// Gravity (m/s²). Default zero: only stages that need it switch it on.
+    pub gravity: Vec2,
+    /// Clump mass model. Default `Exact`.
+    pub mass_model: MassModel,
+    /// Time-step rule. Default `Auto { factor: 0.8, mode: Clump }`.
+    pub dt: TimeStep,
+    /// Steps between refreshes of an automatic time step. Default 100.
+    pub dt_refresh: u32,
+    /// Verlet skin as a fraction of the mean disk diameter. Default 0.1. A
+    /// larger skin rebuilds less often but keeps more candidate pairs.
+    pub skin_factor: Real,
+    /// Worker threads for force evaluation. Default 1. Results are
+    /// bit-identical for any count.
+    pub threads: usize,
+    /// Steps between energy-balance checks for instability. Default 50.
+    pub energy_check: u32,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            density: 2650.0,
+            thickness: 1.0,
+            kn: 1e8,
+            ks: 0.5e8,
+            mu: 0.25,
+            damping: NormalDamping::None,
+            k_wall: 1e7,
+            local_damping: 0.7,
+            gravity: Vec2::zeros(),
+            mass_model: MassModel::Exact,
+            dt: TimeStep::Auto {
+                factor: 0.8,
+                mode: DtMode::Clump,
+            },
+            dt_refresh: 100,
+            skin_factor: 0.1,
+            threads: 1,
+            energy_check: 50,
+        }
+    }
+}
+
+fn positive(field: &str, v: Real, unit: &str) -> Result<(), InputError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(InputError::range(
+            field,
+            v,
+            &format!("must be finite and > 0 ({unit})"),
+        ))
+    }
+}
+
+fn within(field: &str, v: Real, lo: Real, hi: Real, what: &str) -> Result<(), InputError> {
+    if v.is_finite() && v >= lo && v < hi {
+        Ok(())
+    } else {
+        Err(InputError::range(
+            field,
+            v,
+            &format!("must be in [{lo}, {hi}) {what}"),
+        ))
+    }
+}
+
+impl Params {
+    /// Checks every field against its allowed range.
+    pub fn validate(&self) -> Result<(), InputError> {
+        positive("density", self.density, "kg/m^3")?;
+        positive("thickness", self.thickness, "m")?;
+        positive("kn", self.kn, "N/m")?;
+        within("ks", self.ks, 0.0, Real::INFINITY, "(N/m)")?;
+        within("mu", self.mu, 0.0, Real::INFINITY, "(friction coefficient)")?;
+        positive("k_wall", self.k_wall, "N/m")?;
+        within("local_damping", self.local_damping, 0.0, 1.0, "(fraction)")?;
+        if !(self.gravity.x.is_finite() && self.gravity.y.is_finite()) {
+            return Err(InputError::range(
+                "gravity",
+                format!("{:?}", self.gravity),
+                "must be finite (m/s^2)",
+            ));
+        }
+        match self.damping {
+            NormalDamping::None => {}
+            NormalDamping::Beta(b) => {
+                within("damping.beta", b, 0.0, 1.0, "(fraction of critical)")?
+            }
+            NormalDamping::GammaN(g) => within("damping.gamma_n", g, 0.0, Real::INFINITY, "(1/s)")?,
+        }
+        match self.dt {
+            TimeStep::Auto { factor, .. } => {
+                positive("dt.factor", factor, "fraction of the critical step")?
+            }
+            TimeStep::Fixed(dt) => positive("dt", dt, "s")?,
+        }
+        if self.dt_refresh == 0 {
+            return Err(InputError::range("dt_refresh", 0, "must be >= 1 (steps)"));
+        }
+        if self.energy_check == 0 {
+            return Err(InputError::range("energy_check", 0, "must be >= 1 (steps)"));
+        }
+        positive(
+            "skin_factor",
+            self.skin_factor,
+            "fraction of the mean disk diameter",
+        )?;
+        if self.threads == 0 || self.threads > 1024 {
+            return Err(InputError::range(
+                "threads",
+                self.threads,
+                "must be in 1..=1024",
+            ));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,133 @@
+//! What a simulation starts from: parameters, grains and (optionally) walls.
+//! A scene builds only what it holds: no walls means no wall contacts, no
+//! servo and no box measurements.
+
+use crate::error::InputError;
+use crate::math::{Real, Vec2};
+use crate::model::{DiskShape, Walls};
+use crate::params::Params;
+
+/// One grain to create.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GrainSpec {
+    /// Member disks, offsets in the grain frame (origin at `pos`).
+    pub disks: Vec<DiskShape>,
+    /// Position of the grain-frame origin (m).
+    pub pos: Vec2,
+    /// Rotation of the grain frame (rad).
+    pub theta: Real,
+    /// Initial velocity of the centre of mass (m/s).
+    pub vel: Vec2,
+    /// Initial spin (rad/s).
+    pub omega: Real,
+    /// Moves at its set velocity regardless of forces.
+    pub kinematic: bool,
+    /// True area `A_p` of the grain's outline (m²); `None`: the disk union.
+    pub true_area: Option<Real>,
+}
+
+impl GrainSpec {
+    /// A round grain: one disk of radius `r` centred at `p`.
+    pub fn disk(p: Vec2, r: Real) -> GrainSpec {
+        GrainSpec::clump(
+            vec![DiskShape {
+                offset: Vec2::zeros(),
+                radius: r,
+            }],
+            p,
+        )
+    }
+
+    /// A clump of disks given in the grain frame, placed at `pos`.
+    pub fn clump(disks: Vec<DiskShape>, pos: Vec2) -> GrainSpec {
+        GrainSpec {
+            disks,
+            pos,
+            theta: 0.0,
+            vel: Vec2::zeros(),
+            omega: 0.0,
+            kinematic: false,
+            true_area: None,
+        }
+    }
+
+    /// A clump from disks given in world coordinates.
+    pub fn from_world_disks(disks: Vec<DiskShape>) -> GrainSpec {
+        GrainSpec::clump(disks, Vec2::zeros())
+    }
+
+    /// With an initial velocity.
+    pub fn with_velocity(mut self, v: Vec2) -> GrainSpec {
+        self.vel = v;
+        self
+    }
+
+    /// With an initial spin.
+    pub fn with_spin(mut self, w: Real) -> GrainSpec {
+        self.omega = w;
+        self
+    }
+
+    /// With a rotation of the grain frame.
+    pub fn rotated(mut self, theta: Real) -> GrainSpec {
+        self.theta = theta;
+        self
+    }
+
+    /// Kinematic: moves at its set velocity, ignores forces.
+    pub fn kinematic(mut self) -> GrainSpec {
+        self.kinematic = true;
+        self
+    }
+
+    pub(crate) fn validate(&self, g: usize) -> Result<(), InputError> {
+        if self.disks.is_empty() {
+            return Err(InputError::Scene(format!("grain {g} has no disks")));
+        }
+        for (k, d) in self.disks.iter().enumerate() {
+            if !(d.radius.is_finite() && d.radius > 0.0) {
+                return Err(InputError::range(
+                    &format!("grain {g} disk {k} radius"),
+                    d.radius,
+                    "must be finite and > 0 (m)",
+                ));
+            }
+            if !(d.offset.x.is_finite() && d.offset.y.is_finite()) {
+                return Err(InputError::range(
+                    &format!("grain {g} disk {k} offset"),
+                    format!("{:?}", d.offset),
+                    "must be finite (m)",
+                ));
+            }
+        }
+        let finite = [
+            self.pos.x, self.pos.y, self.theta, self.vel.x, self.vel.y, self.omega,
+        ];
+        if !finite.iter().all(|v| v.is_finite()) {
+            return Err(InputError::Scene(format!(
+                "grain {g}: position, rotation, velocity and spin must be finite"
+            )));
+        }
+        if let Some(a) = self.true_area {
+            if !(a.is_finite() && a > 0.0) {
+                return Err(InputError::range(
+                    &format!("grain {g} true area"),
+                    a,
+                    "must be finite and > 0 (m^2)",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A complete starting configuration.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Scene {
+    /// Engine parameters.
+    pub params: Params,
+    /// The grains.
+    pub grains: Vec<GrainSpec>,
+    /// The box walls, if the scene has any.
+    pub walls: Option<Walls>,
+}

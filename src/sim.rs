@@ -1,0 +1,842 @@
+//! `Simulation` owns the state of one scene and advances it. One step runs
+//! these stages, always in this order, each timed under its own name:
+//!
+//! 1. `update_neighbors` — rebuild the Verlet list when any disk (or wall)
+//!    has moved far enough to break the skin guarantee;
+//! 2. `compute_contacts` — the contact law on every candidate pair and wall
+//!    candidate (parallel over pairs); then the automatic time step is
+//!    refreshed when due;
+//! 3. `apply_controllers` — wall drives set wall speeds, walls move;
+//! 4. `integrate` — each grain gathers its forces in a fixed order and takes
+//!    a leapfrog step (parallel over grains); disks are placed on their grains;
+//! 5. `measure` — the periodic energy-balance check for instability.
+
+use crate::contact::{law, law::LawParams, Contacts, Pair, WallCandidate};
+use crate::control::drive_walls;
+use crate::error::{InputError, SimError};
+use crate::geometry::{find_wall_candidates, BroadPhase};
+use crate::integrate::{contact_resultant, integrate_grains, place, GrainConsts, StepConsts};
+use crate::math::{rotate, Real, Vec2};
+use crate::model::{clump, DiskKin, Disks, GrainState, Grains, WallDrive, WallSide, Walls};
+use crate::params::{Params, TimeStep};
+use crate::scene::Scene;
+use crate::timestep::TimeStepper;
+use std::time::{Duration, Instant};
+
+const GRAIN_CHUNK: usize = 1024;
+
+/// Wall-clock time spent in each stage of the step since the start.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimers {
+    /// Neighbour-list rebuilds.
+    pub update_neighbors: Duration,
+    /// Contact forces and time-step refresh.
+    pub compute_contacts: Duration,
+    /// Wall drives.
+    pub apply_controllers: Duration,
+    /// Force gathering, leapfrog and disk placement.
+    pub integrate: Duration,
+    /// Energy checks.
+    pub measure: Duration,
+}
+
+/// One grain–grain contact point, for measurements and drawing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactView {
+    /// First disk.
+    pub disk_a: u32,
+    /// Second disk.
+    pub disk_b: u32,
+    /// Grain of the first disk.
+    pub grain_a: u32,
+    /// Grain of the second disk.
+    pub grain_b: u32,
+    /// Contact point (m).
+    pub point: Vec2,
+    /// Unit normal from `a` to `b` at the current positions (for drawing).
+    pub normal: Vec2,
+    /// Force on `a` (N) as evaluated this step; `b` gets the opposite.
+    pub force_on_a: Vec2,
+    /// Normal force, compression positive (N), as evaluated.
+    pub normal_force: Real,
+    /// Shear force on `a` along the tangent `t = (−n_y, n_x)` (N).
+    pub shear_force: Real,
+    /// Overlap (m).
+    pub overlap: Real,
+}
+
+/// Energy bookkeeping for the instability check.
+#[derive(Debug, Clone, Copy, Default)]
+struct EnergyGuard {
+    /// Kinetic + elastic energy and gravitational potential at the baseline.
+    baseline: Option<(Real, Real)>,
+    /// Work done on the grains by walls and kinematic grains since then (J).
+    work: Real,
+    /// Absolute allowance for round-off (J).
+    floor: Real,
+}
+
+/// A running DEM simulation.
+#[derive(Debug)]
+pub struct Simulation {
+    params: Params,
+    grains: Grains,
+    disks: Disks,
+    walls: Option<Walls>,
+    contacts: Contacts,
+    broad: BroadPhase,
+    fresh_pairs: Vec<Pair>,
+    fresh_walls: Vec<WallCandidate>,
+    wall_build_pos: [Real; 4],
+    skin: Real,
+    max_disp2: Real,
+    step: u64,
+    time: Real,
+    dt: Real,
+    dt_limiter: u32,
+    stepper: TimeStepper,
+    guard: EnergyGuard,
+    kinematic_list: Vec<u32>,
+    pool: Option<rayon::ThreadPool>,
+    timers: StageTimers,
+    rebuilds: u64,
+}
+
+impl Simulation {
+    /// Builds a simulation from a scene, checking every input.
+    pub fn new(scene: Scene) -> Result<Simulation, InputError> {
+        let Scene {
+            params,
+            grains: specs,
+            walls,
+        } = scene;
+        params.validate()?;
+        if specs.is_empty() {
+            return Err(InputError::Scene("the scene has no grains".into()));
+        }
+        let mut grains = Grains::default();
+        let mut disks = Disks::default();
+        grains.disk_start.push(0);
+        for (g, spec) in specs.iter().enumerate() {
+            spec.validate(g)?;
+            let union_area = clump::union_moments(&spec.disks).area;
+            let area = spec.true_area.unwrap_or(union_area);
+            let mp = clump::mass_properties(
+                &spec.disks,
+                params.mass_model,
+                params.density,
+                params.thickness,
+                Some(area),
+            );
+            let (sin, cos) = spec.theta.sin_cos();
+            let pos = spec.pos + rotate(cos, sin, mp.centroid);
+            grains.state.push(GrainState {
+                pos,
+                vel: spec.vel,
+                theta: spec.theta,
+                omega: spec.omega,
+                cos,
+                sin,
+            });
+            grains.mass.push(mp.mass);
+            grains.inertia.push(mp.inertia);
+            grains
+                .inv_mass
+                .push(if spec.kinematic { 0.0 } else { 1.0 / mp.mass });
+            grains.inv_inertia.push(if spec.kinematic {
+                0.0
+            } else {
+                1.0 / mp.inertia
+            });
+            grains.area.push(area);
+            grains.kinematic.push(spec.kinematic);
+            for (d, m) in spec.disks.iter().zip(clump::paper_disk_masses(
+                &spec.disks,
+                params.density,
+                params.thickness,
+                area,
+            )) {
+                disks.grain.push(g as u32);
+                disks.offset.push(d.offset - mp.centroid);
+                disks.paper_mass.push(m);
+                disks.kin.push(DiskKin {
+                    r: d.radius,
+                    ..Default::default()
+                });
+            }
+            grains.disk_start.push(disks.len() as u32);
+        }
+        if let Some(w) = &walls {
+            Walls::new(w.pos)?;
+            for side in WallSide::ALL {
+                validate_drive(side, w.drive[side as usize])?;
+            }
+        }
+        let mean_d = 2.0 * disks.kin.iter().map(|k| k.r).sum::<Real>() / disks.len() as Real;
+        let r_min = disks
+            .kin
+            .iter()
+            .map(|k| k.r)
+            .fold(Real::INFINITY, Real::min);
+        let pool = if params.threads > 1 {
+            Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(params.threads)
+                    .build()
+                    .map_err(|e| {
+                        InputError::Scene(format!("cannot start {} threads: {e}", params.threads))
+                    })?,
+            )
+        } else {
+            None
+        };
+        let kinematic_list = (0..grains.len() as u32)
+            .filter(|&g| grains.kinematic[g as usize])
+            .collect();
+        let n_disks = disks.len();
+        let mut sim = Simulation {
+            params,
+            grains,
+            disks,
+            walls,
+            contacts: Contacts::default(),
+            broad: BroadPhase::default(),
+            fresh_pairs: Vec::new(),
+            fresh_walls: Vec::new(),
+            wall_build_pos: [0.0; 4],
+            skin: params.skin_factor * mean_d,
+            max_disp2: 0.0,
+            step: 0,
+            time: 0.0,
+            dt: 0.0,
+            dt_limiter: 0,
+            stepper: TimeStepper::default(),
+            guard: EnergyGuard {
+                floor: 1e-12 * params.kn * r_min * r_min,
+                ..Default::default()
+            },
+            kinematic_list,
+            pool,
+            timers: StageTimers::default(),
+            rebuilds: 0,
+        };
+        for d in 0..n_disks {
+            let g = sim.disks.grain[d] as usize;
+            place(
+                &mut sim.disks.kin[d],
+                &sim.grains.state[g],
+                sim.disks.offset[d],
+            );
+        }
+        sim.contacts.loads.resize(n_disks, Default::default());
+        sim.rebuild();
+        sim.dt = match params.dt {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::Auto { factor, .. } => factor * sim.critical_step().0,
+        };
+        Ok(sim)
+    }
+
+    /// Advances one time step.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        self.run(1)
+    }
+
+    /// Advances `n` steps, stopping at the first error. With threads, the
+    /// whole loop runs inside the thread pool.
+    pub fn run(&mut self, n: u64) -> Result<(), SimError> {
+        let steps = |sim: &mut Simulation| -> Result<(), SimError> {
+            for _ in 0..n {
+                sim.advance()?;
+            }
+            Ok(())
+        };
+        match self.pool.take() {
+            None => steps(self),
+            Some(pool) => {
+                let r = pool.install(|| steps(self));
+                self.pool = Some(pool);
+                r
+            }
+        }
+    }
+
+    /// One step: the stages in order.
+    fn advance(&mut self) -> Result<(), SimError> {
+        let t0 = Instant::now();
+        self.update_neighbors();
+        let t1 = Instant::now();
+        self.compute_contacts()?;
+        self.update_time_step();
+        let t2 = Instant::now();
+        self.apply_controllers()?;
+        let t3 = Instant::now();
+        self.integrate()?;
+        let t4 = Instant::now();
+        self.measure()?;
+        let t5 = Instant::now();
+        self.timers.update_neighbors += t1 - t0;
+        self.timers.compute_contacts += t2 - t1;
+        self.timers.apply_controllers += t3 - t2;
+        self.timers.integrate += t4 - t3;
+        self.timers.measure += t5 - t4;
+        self.step += 1;
+        self.time += self.dt;
+        Ok(())
+    }
+
+    fn update_neighbors(&mut self) {
+        let disp = self.max_disp2.sqrt();
+        let wall_disp = match &self.walls {
+            Some(w) => (0..4)
+                .map(|k| (w.pos[k] - self.wall_build_pos[k]).abs())
+                .fold(0.0, Real::max),
+            None => 0.0,
+        };
+        if 2.0 * disp >= self.skin || disp + wall_disp >= self.skin {
+            self.rebuild();
+        }
+    }
+
+    /// Rebuilds the candidate lists now, keeping contact history.
+    fn rebuild(&mut self) {
+        let damping = self.params.damping;
+        let (kn, k_wall) = (self.params.kn, self.params.k_wall);
+        let inv_mass = &self.grains.inv_mass;
+        let grain_of = &self.disks.grain;
+        self.broad.find_pairs(
+            &self.disks.kin,
+            grain_of,
+            self.skin,
+            |i, j| {
+                let s = inv_mass[grain_of[i] as usize] + inv_mass[grain_of[j] as usize];
+                if s > 0.0 {
+                    damping.coefficient(1.0 / s, kn)
+                } else {
+                    0.0
+                }
+            },
+            &mut self.fresh_pairs,
+        );
+        let n = self.disks.len();
+        self.contacts.merge_pairs(&mut self.fresh_pairs, n);
+        let blocks = if self.params.threads > 1 {
+            (4 * self.params.threads).min(n / 512)
+        } else {
+            1
+        };
+        self.contacts.set_blocks(blocks);
+        self.fresh_walls.clear();
+        if let Some(w) = &self.walls {
+            let mass = &self.grains.mass;
+            let kinematic = &self.grains.kinematic;
+            find_wall_candidates(
+                &self.disks.kin,
+                w,
+                self.skin,
+                |d| {
+                    let g = grain_of[d] as usize;
+                    if kinematic[g] {
+                        0.0
+                    } else {
+                        damping.coefficient(mass[g], k_wall)
+                    }
+                },
+                &mut self.fresh_walls,
+            );
+            self.wall_build_pos = w.pos;
+        }
+        self.contacts.set_walls(&mut self.fresh_walls, n);
+        for k in self.disks.kin.iter_mut() {
+            k.p0 = k.p;
+        }
+        self.max_disp2 = 0.0;
+        self.rebuilds += 1;
+    }
+
+    fn compute_contacts(&mut self) -> Result<(), SimError> {
+        let law = LawParams {
+            kn: self.params.kn,
+            ks: self.params.ks,
+            mu: self.params.mu,
+            dt: self.dt,
+        };
+        let kin = &self.disks.kin;
+        let contacts = &mut self.contacts;
+        let mut deep = contacts.evaluate(kin, &law, self.params.threads > 1);
+        if let Some(walls) = &mut self.walls {
+            walls.force = [0.0; 4];
+            walls.elastic = [0.0; 4];
+            walls.contacts = [0; 4];
+            for (c, out) in contacts.walls.iter().zip(contacts.wall_forces.iter_mut()) {
+                let k = &kin[c.disk as usize];
+                let w = c.wall as usize;
+                let n_in = WallSide::from_index(w).inward();
+                let (f, delta) = law::disk_wall(
+                    k,
+                    walls.distance(w, k.p),
+                    n_in,
+                    walls.speed[w],
+                    self.params.k_wall,
+                    c.damp,
+                );
+                *out = (f, delta);
+                contacts.loads[c.disk as usize].f += f;
+                if delta > 0.0 {
+                    walls.force[w] += f.dot(&n_in);
+                    walls.elastic[w] += self.params.k_wall * delta;
+                    walls.contacts[w] += 1;
+                    deep |= delta > k.r;
+                }
+            }
+        }
+        if deep {
+            return Err(self.deep_overlap_error());
+        }
+        Ok(())
+    }
+
+    fn update_time_step(&mut self) {
+        if let TimeStep::Auto { factor, .. } = self.params.dt {
+            if self.step.is_multiple_of(self.params.dt_refresh as u64) {
+                let (tc, g) = self.critical_step();
+                self.dt = factor * tc;
+                self.dt_limiter = g;
+            }
+        }
+    }
+
+    /// The critical time step of the current contacts, by the configured
+    /// mode, and the grain that sets it.
+    pub fn critical_step(&mut self) -> (Real, u32) {
+        let mode = match self.params.dt {
+            TimeStep::Auto { mode, .. } => mode,
+            TimeStep::Fixed(_) => Default::default(),
+        };
+        let (tc, g) = self.stepper.critical(
+            mode,
+            &self.grains,
+            &self.disks,
+            &self.contacts,
+            self.walls.as_ref(),
+            &self.params,
+        );
+        if tc.is_finite() {
+            (tc, g)
+        } else {
+            // Every grain is kinematic: any step is stable; use the lightest.
+            let m = self
+                .grains
+                .mass
+                .iter()
+                .cloned()
+                .fold(Real::INFINITY, Real::min);
+            ((m / self.params.kn).sqrt(), 0)
+        }
+    }
+
+    fn apply_controllers(&mut self) -> Result<(), SimError> {
+        if let Some(w) = &mut self.walls {
+            self.guard.work += drive_walls(
+                w,
+                self.params.k_wall,
+                self.params.thickness,
+                self.dt,
+                self.step,
+            )?;
+        }
+        Ok(())
+    }
+
+    fn integrate(&mut self) -> Result<(), SimError> {
+        let consts = GrainConsts {
+            mass: &self.grains.mass,
+            inv_mass: &self.grains.inv_mass,
+            inv_inertia: &self.grains.inv_inertia,
+            disk_start: &self.grains.disk_start,
+        };
+        let k = StepConsts {
+            dt: self.dt,
+            gravity: self.params.gravity,
+            alpha: self.params.local_damping,
+        };
+        let (offset, loads) = (&self.disks.offset[..], &self.contacts.loads[..]);
+        let run = |first: usize, states: &mut [GrainState], kin: &mut [DiskKin]| {
+            integrate_grains(first, states, kin, consts, offset, loads, k)
+        };
+        let (bad, worst) = if self.params.threads > 1 {
+            split_grains(
+                0,
+                &mut self.grains.state,
+                &mut self.disks.kin,
+                consts.disk_start,
+                &run,
+            )
+        } else {
+            run(0, &mut self.grains.state, &mut self.disks.kin)
+        };
+        for &g in &self.kinematic_list {
+            let (f, t) = self.contact_resultant(g as usize);
+            let s = &self.grains.state[g as usize];
+            self.guard.work -= (f.dot(&s.vel) + t * s.omega) * self.dt;
+        }
+        if bad != u32::MAX {
+            return Err(self.non_finite_error(bad));
+        }
+        self.max_disp2 = worst;
+        Ok(())
+    }
+
+    fn measure(&mut self) -> Result<(), SimError> {
+        if !self.step.is_multiple_of(self.params.energy_check as u64) {
+            return Ok(());
+        }
+        let energy = self.kinetic_energy() + self.elastic_energy();
+        let pe_g = self.gravity_potential();
+        match self.guard.baseline {
+            None => {
+                self.guard.baseline = Some((energy, pe_g));
+                self.guard.work = 0.0;
+            }
+            Some((e0, pe0)) => {
+                let budget = e0 + self.guard.work + (pe0 - pe_g);
+                if energy > 2.0 * budget.max(0.0) + self.guard.floor {
+                    let (grain, grain_kinetic) = (0..self.grains.len())
+                        .map(|g| (g as u32, self.grains.kinetic_energy(g)))
+                        .fold(
+                            (0, Real::NEG_INFINITY),
+                            |a, b| if b.1 > a.1 { b } else { a },
+                        );
+                    return Err(SimError::RunawayEnergy {
+                        step: self.step,
+                        grain,
+                        grain_kinetic,
+                        energy,
+                        budget,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Forgets the energy baseline, e.g. after grains were removed or the
+    /// scene was changed by hand; the next check takes a new one.
+    pub fn reset_energy_baseline(&mut self) {
+        self.guard.baseline = None;
+        self.guard.work = 0.0;
+    }
+
+    fn non_finite_error(&self, g: u32) -> SimError {
+        let s = &self.grains.state[g as usize];
+        let (quantity, value) = if !(s.vel.x.is_finite() && s.vel.y.is_finite()) {
+            (
+                "velocity",
+                if s.vel.x.is_finite() {
+                    s.vel.y
+                } else {
+                    s.vel.x
+                },
+            )
+        } else if !s.omega.is_finite() {
+            ("spin", s.omega)
+        } else if !(s.pos.x.is_finite() && s.pos.y.is_finite()) {
+            (
+                "position",
+                if s.pos.x.is_finite() {
+                    s.pos.y
+                } else {
+                    s.pos.x
+                },
+            )
+        } else {
+            ("orientation", s.theta)
+        };
+        SimError::NonFinite {
+            step: self.step,
+            grain: g,
+            quantity,
+            value,
+        }
+    }
+
+    fn deep_overlap_error(&self) -> SimError {
+        let kin = &self.disks.kin;
+        let mut worst: (Real, SimError) = (
+            0.0,
+            SimError::NonFinite {
+                step: self.step,
+                grain: 0,
+                quantity: "overlap",
+                value: Real::NAN,
+            },
+        );
+        for (p, f) in self.contacts.pairs.iter().zip(&self.contacts.forces) {
+            let r = kin[p.i as usize].r.min(kin[p.j as usize].r);
+            if f.delta / r > worst.0 || f.delta.is_nan() {
+                worst = (
+                    f.delta / r,
+                    SimError::DeepOverlap {
+                        step: self.step,
+                        grain: self.disks.grain[p.i as usize],
+                        other: format!("grain {}", self.disks.grain[p.j as usize]),
+                        overlap: f.delta,
+                        radius: r,
+                    },
+                );
+            }
+        }
+        for (c, f) in self.contacts.walls.iter().zip(&self.contacts.wall_forces) {
+            let r = kin[c.disk as usize].r;
+            if f.1 / r > worst.0 {
+                worst = (
+                    f.1 / r,
+                    SimError::DeepOverlap {
+                        step: self.step,
+                        grain: self.disks.grain[c.disk as usize],
+                        other: format!("the {} wall", WallSide::from_index(c.wall as usize).name()),
+                        overlap: f.1,
+                        radius: r,
+                    },
+                );
+            }
+        }
+        worst.1
+    }
+
+    // ---- measurements the engine itself needs -------------------------
+
+    /// Translational + rotational kinetic energy of the free grains (J).
+    pub fn kinetic_energy(&self) -> Real {
+        (0..self.grains.len())
+            .filter(|&g| !self.grains.kinematic[g])
+            .map(|g| self.grains.kinetic_energy(g))
+            .sum()
+    }
+
+    /// Elastic energy stored in the contact springs and wall contacts (J).
+    pub fn elastic_energy(&self) -> Real {
+        let p = &self.params;
+        let mut e = 0.0;
+        for (pair, f) in self.contacts.pairs.iter().zip(&self.contacts.forces) {
+            if f.delta > 0.0 {
+                e += 0.5 * p.kn * f.delta * f.delta;
+                if p.ks > 0.0 {
+                    e += 0.5 * pair.hist * pair.hist / p.ks;
+                }
+            }
+        }
+        for f in &self.contacts.wall_forces {
+            e += 0.5 * p.k_wall * f.1 * f.1;
+        }
+        e
+    }
+
+    /// Gravitational potential energy `−Σ m·g·x` of the free grains (J).
+    pub fn gravity_potential(&self) -> Real {
+        let g = self.params.gravity;
+        if g == Vec2::zeros() {
+            return 0.0;
+        }
+        (0..self.grains.len())
+            .filter(|&k| !self.grains.kinematic[k])
+            .map(|k| -self.grains.mass[k] * g.dot(&self.grains.state[k].pos))
+            .sum()
+    }
+
+    // ---- access --------------------------------------------------------
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+    /// The grains.
+    pub fn grains(&self) -> &Grains {
+        &self.grains
+    }
+    /// Mutable grain state (for stages that set velocities by hand).
+    pub fn grain_states_mut(&mut self) -> &mut [GrainState] {
+        &mut self.grains.state
+    }
+    /// The disks.
+    pub fn disks(&self) -> &Disks {
+        &self.disks
+    }
+    /// The walls, if the scene has them.
+    pub fn walls(&self) -> Option<&Walls> {
+        self.walls.as_ref()
+    }
+    /// Mutable walls (to change their drives between steps).
+    pub fn walls_mut(&mut self) -> Option<&mut Walls> {
+        self.walls.as_mut()
+    }
+    /// Contact storage of the current step.
+    pub fn contacts(&self) -> &Contacts {
+        &self.contacts
+    }
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+    /// Simulated time (s).
+    pub fn time(&self) -> Real {
+        self.time
+    }
+    /// Current time step (s).
+    pub fn dt(&self) -> Real {
+        self.dt
+    }
+    /// The grain that set the last automatic time step.
+    pub fn dt_limiter(&self) -> u32 {
+        self.dt_limiter
+    }
+    /// Time per stage so far.
+    pub fn timers(&self) -> StageTimers {
+        self.timers
+    }
+    /// Neighbour-list builds so far (including the first).
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+    /// Verlet skin (m).
+    pub fn skin(&self) -> Real {
+        self.skin
+    }
+
+    /// The grain–grain contacts in touch (overlap > 0) this step.
+    pub fn pair_contacts(&self) -> impl Iterator<Item = ContactView> + '_ {
+        let kin = &self.disks.kin;
+        self.contacts
+            .pairs
+            .iter()
+            .zip(&self.contacts.forces)
+            .filter(|(_, f)| f.delta > 0.0)
+            .map(move |(p, f)| {
+                let (a, b) = (kin[p.i as usize], kin[p.j as usize]);
+                let normal = (b.p - a.p).normalize();
+                ContactView {
+                    disk_a: p.i,
+                    disk_b: p.j,
+                    grain_a: self.disks.grain[p.i as usize],
+                    grain_b: self.disks.grain[p.j as usize],
+                    point: a.p + (a.r - 0.5 * f.delta) * normal,
+                    normal,
+                    force_on_a: f.f,
+                    normal_force: f.normal,
+                    shear_force: p.hist,
+                    overlap: f.delta,
+                }
+            })
+    }
+
+    /// The resultant contact force and torque on grain `g` in the last step
+    /// (gravity not included; walls included).
+    pub fn contact_resultant(&self, g: usize) -> (Vec2, Real) {
+        contact_resultant(
+            g,
+            &self.grains.state[g],
+            &self.grains.disk_start,
+            &self.disks.offset,
+            &self.contacts.loads,
+        )
+    }
+
+    /// The resultant force on grain `g` in the last step: contacts and
+    /// gravity (not on kinematic grains), before damping (N).
+    pub fn unbalanced_force(&self, g: usize) -> Vec2 {
+        let f = self.contact_resultant(g).0;
+        if self.grains.kinematic[g] {
+            f
+        } else {
+            f + self.grains.mass[g] * self.params.gravity
+        }
+    }
+
+    /// Bytes of heap the simulation holds (state, contacts, scratch).
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let g = &self.grains;
+        let d = &self.disks;
+        g.state.capacity() * size_of::<GrainState>()
+            + (g.mass.capacity()
+                + g.inv_mass.capacity()
+                + g.inertia.capacity()
+                + g.inv_inertia.capacity()
+                + g.area.capacity())
+                * 8
+            + g.kinematic.capacity()
+            + g.disk_start.capacity() * 4
+            + d.kin.capacity() * size_of::<DiskKin>()
+            + d.grain.capacity() * 4
+            + d.offset.capacity() * 16
+            + d.paper_mass.capacity() * 8
+            + self.contacts.heap_bytes()
+            + self.broad.heap_bytes()
+            + self.fresh_pairs.capacity() * size_of::<Pair>()
+            + self.fresh_walls.capacity() * size_of::<WallCandidate>()
+    }
+}
+
+/// Splits grains (and their contiguous disks) in halves down to chunks of
+/// `GRAIN_CHUNK` grains, integrating the halves on the rayon pool. Each grain
+/// is integrated by the same code whatever the split, so results do not
+/// depend on the thread count.
+fn split_grains<F>(
+    first: usize,
+    states: &mut [GrainState],
+    kin: &mut [DiskKin],
+    disk_start: &[u32],
+    run: &F,
+) -> (u32, Real)
+where
+    F: Fn(usize, &mut [GrainState], &mut [DiskKin]) -> (u32, Real) + Sync,
+{
+    if states.len() <= GRAIN_CHUNK {
+        return run(first, states, kin);
+    }
+    let mid = states.len() / 2;
+    let (sa, sb) = states.split_at_mut(mid);
+    let (ka, kb) = kin.split_at_mut((disk_start[first + mid] - disk_start[first]) as usize);
+    let (a, b) = rayon::join(
+        || split_grains(first, sa, ka, disk_start, run),
+        || split_grains(first + mid, sb, kb, disk_start, run),
+    );
+    (a.0.min(b.0), a.1.max(b.1))
+}
+
+fn validate_drive(side: WallSide, drive: WallDrive) -> Result<(), InputError> {
+    let name = side.name();
+    match drive {
+        WallDrive::Fixed => Ok(()),
+        WallDrive::Velocity(v) if v.is_finite() => Ok(()),
+        WallDrive::Velocity(v) => Err(InputError::range(
+            &format!("walls.{name}.velocity"),
+            v,
+            "must be finite (m/s)",
+        )),
+        WallDrive::Servo(s) => {
+            if !(s.target.is_finite() && s.target > 0.0) {
+                return Err(InputError::range(
+                    &format!("walls.{name}.servo.target"),
+                    s.target,
+                    "must be finite and > 0 (Pa)",
+                ));
+            }
+            if !(s.gain.is_finite() && s.gain > 0.0 && s.gain <= 1.0) {
+                return Err(InputError::range(
+                    &format!("walls.{name}.servo.gain"),
+                    s.gain,
+                    "must be in (0, 1]",
+                ));
+            }
+            if !(s.max_speed.is_finite() && s.max_speed > 0.0) {
+                return Err(InputError::range(
+                    &format!("walls.{name}.servo.max_speed"),
+                    s.max_speed,
+                    "must be finite and > 0 (m/s)",
+                ));
+            }
+            Ok(())
+        }
+    }
+}

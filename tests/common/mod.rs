@@ -1,0 +1,142 @@
+//! Scene builders shared by the contract tests.
+#![allow(dead_code)]
+
+use grainlab::model::{DiskShape, Walls};
+use grainlab::params::{Params, TimeStep};
+use grainlab::{GrainSpec, Scene, Simulation, Vec2};
+
+/// SplitMix64: a tiny seeded generator for test scenes.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [lo, hi).
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// Parameters for dynamics tests: no local damping, a fixed step.
+pub fn dynamic_params(dt: f64) -> Params {
+    Params {
+        local_damping: 0.0,
+        dt: TimeStep::Fixed(dt),
+        ..Params::default()
+    }
+}
+
+/// A 3-disk L-shaped clump of size ~`r`.
+pub fn l_clump(r: f64) -> Vec<DiskShape> {
+    vec![
+        DiskShape {
+            offset: Vec2::new(0.0, 0.0),
+            radius: r,
+        },
+        DiskShape {
+            offset: Vec2::new(1.2 * r, 0.0),
+            radius: 0.7 * r,
+        },
+        DiskShape {
+            offset: Vec2::new(0.0, 1.3 * r),
+            radius: 0.6 * r,
+        },
+    ]
+}
+
+/// A dense, jammed random sample in a box under gravity: `n` grains on a
+/// jittered lattice with random velocities, every third one a clump, with
+/// friction, damping, side walls closing in at 0.5 m/s and a servo on the
+/// top wall. Neighbour lists are rebuilt and contacts made and broken.
+pub fn settling_scene(n: usize, seed: u64, threads: usize) -> Scene {
+    let mut rng = Rng(seed);
+    let r = 2e-4;
+    let cols = (n as f64).sqrt().ceil() as usize;
+    let pitch = 2.0 * r;
+    let width = cols as f64 * pitch;
+    let mut grains = Vec::new();
+    for k in 0..n {
+        let (cx, cy) = ((k % cols) as f64 + 0.5, (k / cols) as f64 + 0.5);
+        let pos = Vec2::new(
+            cx * pitch + rng.uniform(-0.02, 0.02) * r,
+            cy * pitch + rng.uniform(-0.02, 0.02) * r,
+        );
+        let scale = rng.uniform(1.0, 1.04);
+        let spec = if k % 3 == 0 {
+            GrainSpec::clump(l_clump(0.55 * scale * r), pos)
+                .rotated(rng.uniform(0.0, std::f64::consts::TAU))
+        } else {
+            GrainSpec::disk(pos, scale * r)
+        };
+        grains.push(spec.with_velocity(Vec2::new(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3))));
+    }
+    let height = (n / cols + 1) as f64 * pitch;
+    let mut walls = Walls::new([0.0, width, 0.0, height]).unwrap();
+    walls.drive[0] = grainlab::model::WallDrive::Velocity(0.5);
+    walls.drive[1] = grainlab::model::WallDrive::Velocity(0.5);
+    walls.drive[3] = grainlab::model::WallDrive::Servo(grainlab::model::Servo {
+        target: 2e4,
+        gain: 0.5,
+        max_speed: 0.5,
+    });
+    Scene {
+        params: Params {
+            gravity: Vec2::new(0.0, -9.81),
+            damping: grainlab::params::NormalDamping::Beta(0.2),
+            threads,
+            ..Params::default()
+        },
+        grains,
+        walls: Some(walls),
+    }
+}
+
+/// A square lattice of `n × n` equal disks of radius `r` overlapping their
+/// neighbours by `overlap`, the box walls touching the outer disks with the
+/// same overlap.
+pub fn square_lattice(n: usize, r: f64, overlap: f64, params: Params) -> Scene {
+    let pitch = 2.0 * r - overlap;
+    let mut grains = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            grains.push(GrainSpec::disk(
+                Vec2::new(
+                    r - overlap + i as f64 * pitch,
+                    r - overlap + j as f64 * pitch,
+                ),
+                r,
+            ));
+        }
+    }
+    let side = 2.0 * (r - overlap) + (n - 1) as f64 * pitch;
+    Scene {
+        params,
+        grains,
+        walls: Some(Walls::new([0.0, side, 0.0, side]).unwrap()),
+    }
+}
+
+/// Every grain's state as bits, for exact comparisons.
+pub fn state_bits(sim: &Simulation) -> Vec<u64> {
+    let mut v = Vec::new();
+    for s in &sim.grains().state {
+        for x in [s.pos.x, s.pos.y, s.vel.x, s.vel.y, s.theta, s.omega] {
+            v.push(x.to_bits());
+        }
+    }
+    for c in &sim.contacts().pairs {
+        v.push(c.hist.to_bits());
+    }
+    if let Some(w) = sim.walls() {
+        for x in w.pos {
+            v.push(x.to_bits());
+        }
+    }
+    v.push(sim.dt().to_bits());
+    v
+}

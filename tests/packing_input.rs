@@ -1,0 +1,197 @@
+//! Contract: packing files (SPEC §8). A good file loads with its box and its
+//! clumps; a malformed one gets one message naming the file, the line and
+//! what is wrong, and the CLI exits with code 2 — never a panic.
+
+use grainlab::io::Packing;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn write(dir: &Path, name: &str, csv: &str, bx: Option<&str>) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, csv).unwrap();
+    if let Some(b) = bx {
+        std::fs::write(p.with_extension("box"), b).unwrap();
+    }
+    p
+}
+
+fn tmp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("grainlab-packing-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn good_files_load_with_box_and_clumps() {
+    let d = tmp("good");
+    let p = write(
+        &d,
+        "ok.csv",
+        "x,y,r,grain\n0.001,0.001,0.0005,7\n0.0015,0.001,0.0004,7\n0.003,0.003,0.0005,2\n",
+        Some("0 0.005 0 0.005\n"),
+    );
+    let pk = Packing::read(&p, true).unwrap();
+    assert_eq!(pk.bounds, Some([0.0, 0.005, 0.0, 0.005]));
+    let grains = pk.grains();
+    assert_eq!(grains.len(), 2);
+    assert_eq!(
+        grains[0].disks.len(),
+        2,
+        "disks with the same label form one clump"
+    );
+}
+
+#[test]
+fn malformed_files_name_file_line_and_problem() {
+    let d = tmp("bad");
+    let cases = [
+        (
+            "header.csv",
+            "x,y,radius\n1,1,1\n",
+            Some("0 1 0 1"),
+            ":1:",
+            "header",
+        ),
+        (
+            "nan.csv",
+            "x,y,r\n0.1,0.1,0.01\n0.2,abc,0.01\n",
+            Some("0 1 0 1"),
+            ":3:",
+            "y = `abc` is not a number",
+        ),
+        (
+            "neg.csv",
+            "x,y,r\n0.1,0.1,-0.01\n",
+            Some("0 1 0 1"),
+            ":2:",
+            "radius must be > 0",
+        ),
+        (
+            "fields.csv",
+            "x,y,r\n0.1,0.1\n",
+            Some("0 1 0 1"),
+            ":2:",
+            "2 fields; expected 3",
+        ),
+        (
+            "inf.csv",
+            "x,y,r\ninf,0.1,0.01\n",
+            Some("0 1 0 1"),
+            ":2:",
+            "not finite",
+        ),
+        (
+            "grain.csv",
+            "x,y,r,grain\n0.1,0.1,0.01,-3\n",
+            Some("0 1 0 1"),
+            ":2:",
+            "grain",
+        ),
+        (
+            "nobox.csv",
+            "x,y,r\n0.1,0.1,0.01\n",
+            None,
+            "nobox.box",
+            "missing",
+        ),
+        (
+            "badbox.csv",
+            "x,y,r\n0.1,0.1,0.01\n",
+            Some("0 1 1"),
+            "badbox.box:1",
+            "3 numbers; expected 4",
+        ),
+        (
+            "flipbox.csv",
+            "x,y,r\n0.1,0.1,0.01\n",
+            Some("1 0 0 1"),
+            "flipbox.box:1",
+            "xmin < xmax",
+        ),
+        (
+            "empty.csv",
+            "x,y,r\n",
+            Some("0 1 0 1"),
+            "empty.csv",
+            "no disks",
+        ),
+    ];
+    let exe = env!("CARGO_BIN_EXE_grainlab");
+    for (name, csv, bx, place, what) in cases {
+        let p = write(&d, name, csv, bx);
+        let msg = Packing::read(&p, true).unwrap_err().to_string();
+        assert!(
+            msg.contains(place) && msg.contains(what),
+            "{name}: `{msg}` should contain `{place}` and `{what}`"
+        );
+        let out = Command::new(exe)
+            .args(["bench", "--steps", "1", "--packing"])
+            .arg(&p)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{name}: exit code");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(what) && err.lines().count() == 1,
+            "{name}: one clear line, got `{err}`"
+        );
+    }
+    let out = Command::new(exe)
+        .args(["bench", "--packing", "/nonexistent/x.csv"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.csv"));
+}
+
+#[test]
+fn bench_json_has_the_documented_keys() {
+    let d = tmp("bench");
+    let mut csv = String::from("x,y,r\n");
+    for i in 0..10 {
+        for j in 0..10 {
+            csv += &format!(
+                "{},{},2e-4\n",
+                2e-4 + 4e-4 * i as f64,
+                2e-4 + 4e-4 * j as f64
+            );
+        }
+    }
+    let p = write(&d, "lattice.csv", &csv, Some("0 0.004 0 0.004"));
+    let out = Command::new(env!("CARGO_BIN_EXE_grainlab"))
+        .args([
+            "bench",
+            "--steps",
+            "50",
+            "--json",
+            "--threads",
+            "2",
+            "--packing",
+        ])
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "steps",
+        "wall_s",
+        "ns_per_particle_step",
+        "ns_per_grain_step",
+        "contacts",
+        "contacts_per_s",
+        "threads",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    assert_eq!(v["steps"], 50);
+    assert_eq!(v["threads"], 2);
+    // A touching 10 x 10 lattice under gravity: every vertical contact is
+    // loaded, horizontal ones touch within round-off.
+    let c = v["contacts"].as_u64().unwrap();
+    assert!((90..=180).contains(&c), "contacts {c}");
+}
