@@ -36,8 +36,12 @@ pub struct BenchReport {
     pub contacts: usize,
     /// Contacts × steps / second.
     pub contacts_per_s: f64,
-    /// Threads used.
+    /// Threads asked for.
     pub threads: usize,
+    /// Parallel blocks the engine actually split the step into (1: serial;
+    /// scenes under 2,048 grains stay serial, where threads cost more than
+    /// they save).
+    pub parallel_blocks: usize,
     /// Disks.
     pub disks: usize,
     /// Grains.
@@ -119,6 +123,7 @@ pub fn run(
         contacts,
         contacts_per_s: contacts as f64 * steps as f64 / wall_s,
         threads,
+        parallel_blocks: sim.contacts().blocks(),
         disks,
         grains,
         rebuilds: sim.rebuilds() - rebuilds0,

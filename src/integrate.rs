@@ -32,7 +32,8 @@ pub struct StepConsts {
 }
 
 /// The resultant force and torque (about the centre of mass) of the contact
-/// loads on grain `g`, whose state is `s`. Gravity is not included.
+/// loads on grain `g`, whose state is `s` (`loads` starts at global disk
+/// `d_base`). Gravity is not included.
 #[inline(always)]
 pub fn contact_resultant(
     g: usize,
@@ -40,15 +41,17 @@ pub fn contact_resultant(
     disk_start: &[u32],
     offset: &[Vec2],
     loads: &[DiskLoad],
+    d_base: usize,
 ) -> (Vec2, Real) {
     let (d0, d1) = (disk_start[g] as usize, disk_start[g + 1] as usize);
     if d1 - d0 == 1 {
-        return (loads[d0].f, loads[d0].t);
+        let l = loads[d0 - d_base];
+        return (l.f, l.t);
     }
     let mut f = Vec2::zeros();
     let mut t = 0.0;
     for d in d0..d1 {
-        let l = loads[d];
+        let l = loads[d - d_base];
         f += l.f;
         t += l.t + cross(rotate(s.cos, s.sin, offset[d]), l.f);
     }
@@ -62,10 +65,11 @@ fn damped(f: Real, v: Real, alpha: Real) -> Real {
 }
 
 /// Integrates the grains `first..first+states.len()` from their disks'
-/// loads, then places their disks (`kin` starts at the range's first disk;
-/// `offset` and `loads` are indexed by global disk). Returns the
+/// loads, then places their disks (`kin` and `loads` start at global disk
+/// `d_base`, the range's first; `offset` is indexed by global disk). Returns the
 /// first grain whose state became non-finite (or `u32::MAX`) and the largest
 /// squared disk displacement since the last neighbour build.
+#[allow(clippy::too_many_arguments)]
 pub fn integrate_grains(
     first: usize,
     states: &mut [GrainState],
@@ -73,14 +77,14 @@ pub fn integrate_grains(
     c: GrainConsts,
     offset: &[Vec2],
     loads: &[DiskLoad],
+    d_base: usize,
     k: StepConsts,
 ) -> (u32, Real) {
     let mut bad = u32::MAX;
     let mut worst: Real = 0.0;
-    let d_base = c.disk_start[first] as usize;
     for (o, s) in states.iter_mut().enumerate() {
         let g = first + o;
-        let (mut f, mut t) = contact_resultant(g, s, c.disk_start, offset, loads);
+        let (mut f, mut t) = contact_resultant(g, s, c.disk_start, offset, loads, d_base);
         f += c.mass[g] * k.gravity;
         if k.alpha != 0.0 {
             f = Vec2::new(damped(f.x, s.vel.x, k.alpha), damped(f.y, s.vel.y, k.alpha));

@@ -3,13 +3,17 @@
 //!
 //! 1. `update_neighbors` — rebuild the Verlet list when any disk (or wall)
 //!    has moved far enough to break the skin guarantee;
-//! 2. `compute_contacts` — the contact law on every candidate pair and wall
-//!    candidate (parallel over pairs); then the automatic time step is
-//!    refreshed when due;
-//! 3. `apply_controllers` — wall drives set wall speeds, walls move;
-//! 4. `integrate` — each grain gathers its forces in a fixed order and takes
-//!    a leapfrog step (parallel over grains); disks are placed on their grains;
+//! 2. `compute_contacts` — the contact law on every candidate pair, summed
+//!    into per-disk loads (parallel over blocks of grains);
+//! 3. `integrate` — per block: finish the loads of disks shared with earlier
+//!    blocks, add the wall contacts, take a leapfrog step of each grain and
+//!    place its disks (parallel over the same blocks);
+//! 4. `apply_controllers` — sum the wall forces, set wall speeds from their
+//!    drives, move the walls; refresh the automatic time step when due;
 //! 5. `measure` — the periodic energy-balance check for instability.
+//!
+//! Stages 2 and 3 are the only parallel ones, back to back, so a thread pool
+//! has no serial gap to fall asleep in.
 
 use crate::contact::{law, law::LawParams, Contacts, Pair, WallCandidate};
 use crate::control::drive_walls;
@@ -23,7 +27,8 @@ use crate::scene::Scene;
 use crate::timestep::TimeStepper;
 use std::time::{Duration, Instant};
 
-const GRAIN_CHUNK: usize = 1024;
+/// Smallest number of grains worth a parallel block of its own.
+const MIN_BLOCK_GRAINS: usize = 2048;
 
 /// Wall-clock time spent in each stage of the step since the start.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -159,6 +164,7 @@ impl Simulation {
                 disks.grain.push(g as u32);
                 disks.offset.push(d.offset - mp.centroid);
                 disks.paper_mass.push(m);
+                disks.radius.push(d.radius);
                 disks.kin.push(DiskKin {
                     r: d.radius,
                     ..Default::default()
@@ -266,19 +272,19 @@ impl Simulation {
         let t0 = Instant::now();
         self.update_neighbors();
         let t1 = Instant::now();
-        self.compute_contacts()?;
-        self.update_time_step();
+        let deep = self.compute_contacts();
         let t2 = Instant::now();
-        self.apply_controllers()?;
+        self.integrate(deep)?;
         let t3 = Instant::now();
-        self.integrate()?;
+        self.apply_controllers()?;
+        self.update_time_step();
         let t4 = Instant::now();
         self.measure()?;
         let t5 = Instant::now();
         self.timers.update_neighbors += t1 - t0;
         self.timers.compute_contacts += t2 - t1;
-        self.timers.apply_controllers += t3 - t2;
-        self.timers.integrate += t4 - t3;
+        self.timers.integrate += t3 - t2;
+        self.timers.apply_controllers += t4 - t3;
         self.timers.measure += t5 - t4;
         self.step += 1;
         self.time += self.dt;
@@ -320,12 +326,6 @@ impl Simulation {
         );
         let n = self.disks.len();
         self.contacts.merge_pairs(&mut self.fresh_pairs, n);
-        let blocks = if self.params.threads > 1 {
-            (4 * self.params.threads).min(n / 512)
-        } else {
-            1
-        };
-        self.contacts.set_blocks(blocks);
         self.fresh_walls.clear();
         if let Some(w) = &self.walls {
             let mass = &self.grains.mass;
@@ -347,6 +347,14 @@ impl Simulation {
             self.wall_build_pos = w.pos;
         }
         self.contacts.set_walls(&mut self.fresh_walls, n);
+        let blocks = if self.params.threads > 1 {
+            self.params
+                .threads
+                .min(self.grains.len() / MIN_BLOCK_GRAINS)
+        } else {
+            1
+        };
+        self.contacts.set_blocks(blocks, &self.grains.disk_start);
         for k in self.disks.kin.iter_mut() {
             k.p0 = k.p;
         }
@@ -354,48 +362,20 @@ impl Simulation {
         self.rebuilds += 1;
     }
 
-    fn compute_contacts(&mut self) -> Result<(), SimError> {
+    /// Returns whether some pair overlaps by more than a disk radius.
+    fn compute_contacts(&mut self) -> bool {
         let law = LawParams {
             kn: self.params.kn,
             ks: self.params.ks,
             mu: self.params.mu,
             dt: self.dt,
         };
-        let kin = &self.disks.kin;
-        let contacts = &mut self.contacts;
-        let mut deep = contacts.evaluate(kin, &law, self.params.threads > 1);
-        if let Some(walls) = &mut self.walls {
-            walls.force = [0.0; 4];
-            walls.elastic = [0.0; 4];
-            walls.contacts = [0; 4];
-            for (c, out) in contacts.walls.iter().zip(contacts.wall_forces.iter_mut()) {
-                let k = &kin[c.disk as usize];
-                let w = c.wall as usize;
-                let n_in = WallSide::from_index(w).inward();
-                let (f, delta) = law::disk_wall(
-                    k,
-                    walls.distance(w, k.p),
-                    n_in,
-                    walls.speed[w],
-                    self.params.k_wall,
-                    c.damp,
-                );
-                *out = (f, delta);
-                contacts.loads[c.disk as usize].f += f;
-                if delta > 0.0 {
-                    walls.force[w] += f.dot(&n_in);
-                    walls.elastic[w] += self.params.k_wall * delta;
-                    walls.contacts[w] += 1;
-                    deep |= delta > k.r;
-                }
-            }
-        }
-        if deep {
-            return Err(self.deep_overlap_error());
-        }
-        Ok(())
+        let parallel = self.contacts.blocks() > 1;
+        self.contacts.evaluate(&self.disks.kin, &law, parallel)
     }
 
+    /// Refreshes the automatic time step, from this step's contacts, for the
+    /// next step.
     fn update_time_step(&mut self) {
         if let TimeStep::Auto { factor, .. } = self.params.dt {
             if self.step.is_multiple_of(self.params.dt_refresh as u64) {
@@ -436,9 +416,20 @@ impl Simulation {
     }
 
     fn apply_controllers(&mut self) -> Result<(), SimError> {
-        if let Some(w) = &mut self.walls {
+        if let Some(walls) = &mut self.walls {
+            walls.force = [0.0; 4];
+            walls.elastic = [0.0; 4];
+            walls.contacts = [0; 4];
+            for (c, (f, delta)) in self.contacts.walls.iter().zip(&self.contacts.wall_forces) {
+                if *delta > 0.0 {
+                    let w = c.wall as usize;
+                    walls.force[w] += f.dot(&WallSide::from_index(w).inward());
+                    walls.elastic[w] += self.params.k_wall * delta;
+                    walls.contacts[w] += 1;
+                }
+            }
             self.guard.work += drive_walls(
-                w,
+                walls,
                 self.params.k_wall,
                 self.params.thickness,
                 self.dt,
@@ -448,42 +439,52 @@ impl Simulation {
         Ok(())
     }
 
-    fn integrate(&mut self) -> Result<(), SimError> {
-        let consts = GrainConsts {
-            mass: &self.grains.mass,
-            inv_mass: &self.grains.inv_mass,
-            inv_inertia: &self.grains.inv_inertia,
-            disk_start: &self.grains.disk_start,
+    /// Phase 2 of the step, per block: boundary loads, wall contacts,
+    /// leapfrog and disk placement. `deep` says whether compute_contacts
+    /// found an overlap deeper than a disk radius.
+    fn integrate(&mut self, deep: bool) -> Result<(), SimError> {
+        let (mut loads, mut wall_forces) = self.contacts.take_outputs();
+        let ctx = BlockCtx {
+            contacts: &self.contacts,
+            walls: self.walls.as_ref(),
+            radius: &self.disks.radius,
+            offset: &self.disks.offset,
+            consts: GrainConsts {
+                mass: &self.grains.mass,
+                inv_mass: &self.grains.inv_mass,
+                inv_inertia: &self.grains.inv_inertia,
+                disk_start: &self.grains.disk_start,
+            },
+            step: StepConsts {
+                dt: self.dt,
+                gravity: self.params.gravity,
+                alpha: self.params.local_damping,
+            },
+            k_wall: self.params.k_wall,
+            parallel: self.contacts.blocks() > 1,
         };
-        let k = StepConsts {
-            dt: self.dt,
-            gravity: self.params.gravity,
-            alpha: self.params.local_damping,
-        };
-        let (offset, loads) = (&self.disks.offset[..], &self.contacts.loads[..]);
-        let run = |first: usize, states: &mut [GrainState], kin: &mut [DiskKin]| {
-            integrate_grains(first, states, kin, consts, offset, loads, k)
-        };
-        let (bad, worst) = if self.params.threads > 1 {
-            split_grains(
-                0,
-                &mut self.grains.state,
-                &mut self.disks.kin,
-                consts.disk_start,
-                &run,
-            )
-        } else {
-            run(0, &mut self.grains.state, &mut self.disks.kin)
-        };
+        let out = finish_blocks(
+            &ctx,
+            0,
+            self.contacts.blocks(),
+            &mut self.grains.state,
+            &mut self.disks.kin,
+            &mut loads,
+            &mut wall_forces,
+        );
+        self.contacts.put_outputs(loads, wall_forces);
+        if deep || out.deep_wall {
+            return Err(self.deep_overlap_error());
+        }
         for &g in &self.kinematic_list {
             let (f, t) = self.contact_resultant(g as usize);
             let s = &self.grains.state[g as usize];
             self.guard.work -= (f.dot(&s.vel) + t * s.omega) * self.dt;
         }
-        if bad != u32::MAX {
-            return Err(self.non_finite_error(bad));
+        if out.bad != u32::MAX {
+            return Err(self.non_finite_error(out.bad));
         }
-        self.max_disp2 = worst;
+        self.max_disp2 = out.max_disp2;
         Ok(())
     }
 
@@ -722,7 +723,7 @@ impl Simulation {
                     point: a.p + (a.r - 0.5 * f.delta) * normal,
                     normal,
                     force_on_a: f.f,
-                    normal_force: f.normal,
+                    normal_force: f.normal_force(p.hist, normal),
                     shear_force: p.hist,
                     overlap: f.delta,
                 }
@@ -738,6 +739,7 @@ impl Simulation {
             &self.grains.disk_start,
             &self.disks.offset,
             &self.contacts.loads,
+            0,
         )
     }
 
@@ -777,31 +779,119 @@ impl Simulation {
     }
 }
 
-/// Splits grains (and their contiguous disks) in halves down to chunks of
-/// `GRAIN_CHUNK` grains, integrating the halves on the rayon pool. Each grain
-/// is integrated by the same code whatever the split, so results do not
+/// What phase 2 reads.
+struct BlockCtx<'a> {
+    contacts: &'a Contacts,
+    walls: Option<&'a Walls>,
+    radius: &'a [Real],
+    offset: &'a [Vec2],
+    consts: GrainConsts<'a>,
+    step: StepConsts,
+    k_wall: Real,
+    parallel: bool,
+}
+
+/// What phase 2 found.
+#[derive(Clone, Copy)]
+struct BlockOut {
+    bad: u32,
+    max_disp2: Real,
+    deep_wall: bool,
+}
+
+impl BlockOut {
+    fn join(self, o: BlockOut) -> BlockOut {
+        BlockOut {
+            bad: self.bad.min(o.bad),
+            max_disp2: self.max_disp2.max(o.max_disp2),
+            deep_wall: self.deep_wall || o.deep_wall,
+        }
+    }
+}
+
+/// Phase 2 over blocks `lo..hi`, splitting the grain states, disks, loads
+/// and wall forces at block boundaries, in parallel halves when asked. Each
+/// block is computed by the same code whatever the split, so results do not
 /// depend on the thread count.
-fn split_grains<F>(
-    first: usize,
+fn finish_blocks(
+    ctx: &BlockCtx,
+    lo: usize,
+    hi: usize,
     states: &mut [GrainState],
     kin: &mut [DiskKin],
-    disk_start: &[u32],
-    run: &F,
-) -> (u32, Real)
-where
-    F: Fn(usize, &mut [GrainState], &mut [DiskKin]) -> (u32, Real) + Sync,
-{
-    if states.len() <= GRAIN_CHUNK {
-        return run(first, states, kin);
+    loads: &mut [crate::contact::DiskLoad],
+    wall_forces: &mut [(Vec2, Real)],
+) -> BlockOut {
+    if hi - lo == 1 {
+        return finish_block(ctx, lo, states, kin, loads, wall_forces);
     }
-    let mid = states.len() / 2;
-    let (sa, sb) = states.split_at_mut(mid);
-    let (ka, kb) = kin.split_at_mut((disk_start[first + mid] - disk_start[first]) as usize);
-    let (a, b) = rayon::join(
-        || split_grains(first, sa, ka, disk_start, run),
-        || split_grains(first + mid, sb, kb, disk_start, run),
+    let mid = (lo + hi) / 2;
+    let (a, m) = (ctx.contacts.block(lo), ctx.contacts.block(mid));
+    let (sa, sb) = states.split_at_mut(m.grains.start - a.grains.start);
+    let (ka, kb) = kin.split_at_mut(m.disks.start - a.disks.start);
+    let (la, lb) = loads.split_at_mut(m.disks.start - a.disks.start);
+    let (wa, wb) = wall_forces.split_at_mut(m.walls.start - a.walls.start);
+    let mut left = move || finish_blocks(ctx, lo, mid, sa, ka, la, wa);
+    let mut right = move || finish_blocks(ctx, mid, hi, sb, kb, lb, wb);
+    if ctx.parallel {
+        let (x, y) = rayon::join(left, right);
+        x.join(y)
+    } else {
+        let x = left();
+        x.join(right())
+    }
+}
+
+/// Phase 2 of one block (the slices start at the block's first grain, disk
+/// and wall candidate).
+fn finish_block(
+    ctx: &BlockCtx,
+    b: usize,
+    states: &mut [GrainState],
+    kin: &mut [DiskKin],
+    loads: &mut [crate::contact::DiskLoad],
+    wall_forces: &mut [(Vec2, Real)],
+) -> BlockOut {
+    let range = ctx.contacts.block(b);
+    let d0 = range.disks.start;
+    ctx.contacts.fix_boundary(b, loads, ctx.radius);
+    let mut deep_wall = false;
+    if let Some(walls) = ctx.walls {
+        let cands = &ctx.contacts.walls[range.walls.clone()];
+        for (c, out) in cands.iter().zip(wall_forces.iter_mut()) {
+            let d = c.disk as usize;
+            let k = &kin[d - d0];
+            let w = c.wall as usize;
+            let n_in = WallSide::from_index(w).inward();
+            *out = law::disk_wall(
+                k,
+                walls.distance(w, k.p),
+                n_in,
+                walls.speed[w],
+                ctx.k_wall,
+                c.damp,
+            );
+            loads[d - d0].f += out.0;
+            deep_wall |= out.1 > k.r;
+        }
+    }
+    // The integrator indexes loads by global disk: hand it a view that
+    // starts at the block's first disk.
+    let (bad, max_disp2) = integrate_grains(
+        range.grains.start,
+        states,
+        kin,
+        ctx.consts,
+        ctx.offset,
+        loads,
+        d0,
+        ctx.step,
     );
-    (a.0.min(b.0), a.1.max(b.1))
+    BlockOut {
+        bad,
+        max_disp2,
+        deep_wall,
+    }
 }
 
 fn validate_drive(side: WallSide, drive: WallDrive) -> Result<(), InputError> {

@@ -73,7 +73,6 @@ pub fn disk_disk(pair: &mut Pair, a: &DiskKin, b: &DiskKin, law: &LawParams) -> 
     PairForce {
         f: Vec2::new(-fs * ny - fn_ * nx, fs * nx - fn_ * ny),
         delta,
-        normal: fn_,
     }
 }
 

@@ -38,8 +38,21 @@ pub struct PairForce {
     pub f: Vec2,
     /// Overlap (m), 0 when apart.
     pub delta: Real,
-    /// Normal force, compression positive, dashpot included (N).
-    pub normal: Real,
+}
+
+impl PairForce {
+    /// The normal force (compression positive, dashpot included) of this
+    /// force given its shear part `fs` (the pair's history): `f` is
+    /// `fs·t − F_n·n` with `t ⟂ n`, so `|F_n| = sqrt(|f|² − fs²)`; the sign
+    /// is read off the normal `n` at any nearby configuration.
+    pub fn normal_force(&self, fs: Real, n: Vec2) -> Real {
+        let magnitude = (self.f.norm_squared() - fs * fs).max(0.0).sqrt();
+        if self.f.dot(&n) > 0.0 {
+            -magnitude
+        } else {
+            magnitude
+        }
+    }
 }
 
 /// The summed contact load on one disk in one step: force and torque about
@@ -50,6 +63,17 @@ pub struct DiskLoad {
     pub f: Vec2,
     /// Torque about the disk centre (N·m).
     pub t: Real,
+}
+
+/// The grains, disks and wall candidates of one evaluation block.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockRange {
+    /// Grain indices.
+    pub grains: std::ops::Range<usize>,
+    /// Disk indices.
+    pub disks: std::ops::Range<usize>,
+    /// Wall-candidate indices.
+    pub walls: std::ops::Range<usize>,
 }
 
 /// A candidate contact of a disk with a wall.
@@ -84,10 +108,14 @@ pub struct Contacts {
     pub wall_start: Vec<u32>,
     /// Per disk, the summed load of this step.
     pub loads: Vec<DiskLoad>,
-    /// Evaluation blocks: disks `block_disk[b]..block_disk[b+1]` and the
-    /// pairs whose first disk lies in them, `block_pair[b]..block_pair[b+1]`.
+    /// Evaluation blocks, aligned to grains: block `b` holds grains
+    /// `block_grain[b]..block_grain[b+1]`, their disks
+    /// `block_disk[b]..block_disk[b+1]`, the pairs whose first disk is one of
+    /// them and the wall candidates of those disks.
+    block_grain: Vec<u32>,
     block_disk: Vec<u32>,
     block_pair: Vec<u32>,
+    block_wall: Vec<u32>,
     /// Per block, the later-block disks its pairs touched this step.
     boundary: Vec<Vec<u32>>,
     cursor: Vec<u32>,
@@ -141,35 +169,55 @@ impl Contacts {
         }
     }
 
-    /// Splits the disks into `blocks` contiguous evaluation blocks (call
-    /// after `merge_pairs`). Results do not depend on the blocking.
-    pub fn set_blocks(&mut self, blocks: usize) {
-        let n = self.loads.len();
-        let nb = blocks.clamp(1, n.max(1));
+    /// Splits the grains into `blocks` contiguous blocks of about equal size
+    /// (call after `merge_pairs` and `set_walls`). `disk_start` gives each
+    /// grain's first disk. Results do not depend on the blocking.
+    pub fn set_blocks(&mut self, blocks: usize, disk_start: &[u32]) {
+        let n_grains = disk_start.len() - 1;
+        let nb = blocks.clamp(1, n_grains.max(1));
+        self.block_grain.clear();
         self.block_disk.clear();
         self.block_pair.clear();
+        self.block_wall.clear();
         for b in 0..=nb {
-            let d = (b * n / nb) as u32;
+            let g = b * n_grains / nb;
+            let d = disk_start[g];
+            self.block_grain.push(g as u32);
             self.block_disk.push(d);
             self.block_pair
                 .push(self.pairs.partition_point(|p| p.i < d) as u32);
+            self.block_wall
+                .push(self.walls.partition_point(|w| w.disk < d) as u32);
         }
         self.boundary.resize_with(nb, Vec::new);
     }
 
-    /// Evaluates the contact law on every candidate pair and sums the load
-    /// of every disk, pair contributions in increasing pair order — on
-    /// `parallel` blocks when asked, with bit-identical results. Returns
-    /// whether any overlap exceeds the smaller disk radius.
+    /// Number of evaluation blocks.
+    pub fn blocks(&self) -> usize {
+        self.block_disk.len() - 1
+    }
+
+    /// Block `b`'s grain, disk and wall-candidate ranges.
+    pub fn block(&self, b: usize) -> BlockRange {
+        BlockRange {
+            grains: self.block_grain[b] as usize..self.block_grain[b + 1] as usize,
+            disks: self.block_disk[b] as usize..self.block_disk[b + 1] as usize,
+            walls: self.block_wall[b] as usize..self.block_wall[b + 1] as usize,
+        }
+    }
+
+    /// Evaluates the contact law on every candidate pair and sums each
+    /// disk's pair loads in increasing pair order — on `parallel` blocks
+    /// when asked. Returns whether any overlap exceeds the smaller radius.
     ///
-    /// Each block scatters its pairs into its own disks. A pair whose second
-    /// disk lies in a later block only marks that disk; marked disks are then
-    /// re-summed from the stored forces by [`Contacts::gather`], which adds
-    /// in the same order as one serial scatter. Pairs not in touch add
-    /// exact zeros and change no sum, so they mark nothing.
+    /// Each block scatters its pairs into its own disks. A pair touching a
+    /// disk of a later block only marks that disk; [`Contacts::fix_boundary`]
+    /// later re-sums marked disks from the stored forces by
+    /// [`Contacts::gather`], in the same order as one serial scatter. Pairs
+    /// not in touch add exact zeros and change no sum, so they mark nothing.
     pub fn evaluate(&mut self, kin: &[DiskKin], law: &LawParams, parallel: bool) -> bool {
-        let nb = self.block_disk.len() - 1;
-        let deep = eval_blocks(
+        let nb = self.blocks();
+        eval_blocks(
             Blocks {
                 disk: &self.block_disk,
                 pair: &self.block_pair,
@@ -183,14 +231,37 @@ impl Contacts {
             kin,
             law,
             parallel,
-        );
-        for b in 0..nb {
-            for k in 0..self.boundary[b].len() {
-                let d = self.boundary[b][k] as usize;
-                self.loads[d] = self.gather(d, kin);
+        )
+    }
+
+    /// Re-sums, into `loads` (block `c`'s slice), the disks of block `c`
+    /// that pairs of earlier blocks touched.
+    pub fn fix_boundary(&self, c: usize, loads: &mut [DiskLoad], radius: &[Real]) {
+        let (d0, d1) = (self.block_disk[c] as usize, self.block_disk[c + 1] as usize);
+        for list in &self.boundary[..c] {
+            for &d in list {
+                let d = d as usize;
+                if (d0..d1).contains(&d) {
+                    loads[d - d0] = self.gather(d, radius);
+                }
             }
         }
-        deep
+    }
+
+    /// Takes out the per-step output buffers (loads and wall forces) so they
+    /// can be written while the rest is read; give them back with
+    /// [`Contacts::put_outputs`]. Moves no data.
+    pub fn take_outputs(&mut self) -> (Vec<DiskLoad>, Vec<(Vec2, Real)>) {
+        (
+            std::mem::take(&mut self.loads),
+            std::mem::take(&mut self.wall_forces),
+        )
+    }
+
+    /// Returns the buffers of [`Contacts::take_outputs`].
+    pub fn put_outputs(&mut self, loads: Vec<DiskLoad>, wall_forces: Vec<(Vec2, Real)>) {
+        self.loads = loads;
+        self.wall_forces = wall_forces;
     }
 
     /// Replaces the wall candidates (sorted by disk) and their index.
@@ -213,7 +284,7 @@ impl Contacts {
     /// increasing pair order — the same sum, bit for bit, as scattering the
     /// pairs in order (`a − b` is `a + (−b)` in IEEE arithmetic).
     #[inline(always)]
-    pub fn gather(&self, d: usize, kin: &[DiskKin]) -> DiskLoad {
+    pub fn gather(&self, d: usize, radius: &[Real]) -> DiskLoad {
         let mut l = DiskLoad::default();
         let (lo, hi) = (
             self.disk_pair_start[d] as usize,
@@ -226,7 +297,7 @@ impl Contacts {
                 continue;
             }
             let (ti, tj) =
-                law::arm_torques(kin[p.i as usize].r, kin[p.j as usize].r, pf.delta, p.hist);
+                law::arm_torques(radius[p.i as usize], radius[p.j as usize], pf.delta, p.hist);
             if e & 1 == 0 {
                 l.f += pf.f;
                 l.t += ti;

@@ -40,6 +40,9 @@ pub struct Disks {
     pub offset: Vec<Vec2>,
     /// The paper's scaled disk mass `rho_d·A_d·t` (kg), for `dt_mode = disk`.
     pub paper_mass: Vec<Real>,
+    /// Radius (m), the same as in `kin`, for readers that must not touch
+    /// `kin` while it is being written.
+    pub radius: Vec<Real>,
 }
 
 impl Disks {
