@@ -22,7 +22,7 @@ fn main() -> ExitCode {
                     println!("{}", serde_json::to_string(&r).expect("report serialises"));
                 } else {
                     println!(
-                        "{} disks in {} grains, {} threads ({} parallel blocks): {} steps in {:.3} s\n\
+                        "{} disks in {} grains; threads: {}, parallel blocks: {}; {} steps in {:.3} s\n\
                          {:.1} ns per particle-step, {:.1} ns per grain-step\n\
                          {} contacts, {:.3e} contacts per second, {} neighbour rebuilds, {:.0} heap bytes per disk",
                         r.disks,

@@ -248,8 +248,8 @@ impl Simulation {
         self.run(1)
     }
 
-    /// Advances `n` steps, stopping at the first error. With threads, the
-    /// whole loop runs inside the thread pool.
+    /// Advances `n` steps, stopping at the first error. With threads and a
+    /// scene split into several blocks, the whole loop runs inside the pool.
     pub fn run(&mut self, n: u64) -> Result<(), SimError> {
         let steps = |sim: &mut Simulation| -> Result<(), SimError> {
             for _ in 0..n {
@@ -257,7 +257,13 @@ impl Simulation {
             }
             Ok(())
         };
+        // A scene of one block runs on the calling thread: entering an idle
+        // pool only costs time.
         match self.pool.take() {
+            Some(pool) if self.contacts.blocks() == 1 => {
+                self.pool = Some(pool);
+                steps(self)
+            }
             None => steps(self),
             Some(pool) => {
                 let r = pool.install(|| steps(self));

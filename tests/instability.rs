@@ -144,3 +144,37 @@ fn empty_scene_and_bad_parameters_are_input_errors() {
         assert!(msg.contains("must"), "says the allowed range: {msg}");
     }
 }
+
+#[test]
+fn slow_runaway_is_caught_by_the_energy_balance() {
+    // A disk pressed between two walls, nudged, with the time step just past
+    // leapfrog's limit ω·dt = 2 (ω² = 2·k_wall/m): the oscillation grows
+    // ~6.5 % a step, so the energy check (every 50 steps) sees the excess
+    // long before any overlap reaches a radius.
+    let r = 1e-3;
+    let p = Params::default();
+    let m = p.density * std::f64::consts::PI * r * r;
+    let omega = (2.0 * p.k_wall / m).sqrt();
+    let params = Params {
+        local_damping: 0.0,
+        dt: TimeStep::Fixed(2.001 / omega),
+        ..p
+    };
+    let delta = 1e-6;
+    let scene = grainlab::Scene {
+        params,
+        grains: vec![grainlab::GrainSpec::disk(grainlab::Vec2::new(0.0, 0.0), r)
+            .with_velocity(grainlab::Vec2::new(1e-4, 0.0))],
+        walls: Some(
+            grainlab::model::Walls::new([-(r - delta), r - delta, -2.0 * r, 2.0 * r]).unwrap(),
+        ),
+    };
+    let mut sim = Simulation::new(scene).unwrap();
+    let e = sim.run(10_000).expect_err("must go unstable");
+    println!("slow runaway: {e}");
+    assert!(
+        matches!(e, SimError::RunawayEnergy { .. }),
+        "caught by the energy balance: {e}"
+    );
+    assert_names_step_and_grain(&e);
+}
