@@ -5,6 +5,23 @@
 //! Layout follows the stages of a step: [`geometry`] (broad phase),
 //! [`contact`] (law and history), [`control`] (walls), [`integrate`],
 //! [`timestep`], [`measure`]; [`sim::Simulation::step`] runs them in order.
+//!
+//! ```
+//! use grainlab::model::{Servo, WallDrive, Walls};
+//! use grainlab::{GrainSpec, Params, Scene, Simulation, Vec2};
+//!
+//! // Four disks in a 2 mm box, the top wall servo-controlled to 40 kPa.
+//! let mut walls = Walls::new([0.0, 2e-3, 0.0, 2e-3]).unwrap();
+//! walls.drive[3] = WallDrive::Servo(Servo { target: 40e3, gain: 0.5, max_speed: 0.05 });
+//! let r = 4.9e-4;
+//! let grains = [(5e-4, 5e-4), (1.5e-3, 5e-4), (5e-4, 1.5e-3), (1.5e-3, 1.5e-3)]
+//!     .map(|(x, y)| GrainSpec::disk(Vec2::new(x, y), r))
+//!     .to_vec();
+//! let mut sim = Simulation::new(Scene { params: Params::default(), grains, walls: Some(walls) }).unwrap();
+//! sim.run(20_000).unwrap();
+//! let top = grainlab::measure::wall_stresses(&sim).unwrap()[3];
+//! assert!((top - 40e3).abs() < 400.0, "top wall at {top} Pa");
+//! ```
 #![warn(missing_docs)]
 
 pub mod bench;

@@ -98,7 +98,8 @@ pub struct Params {
     pub mass_model: MassModel,
     /// Time-step rule. Default `Auto { factor: 0.8, mode: Clump }`.
     pub dt: TimeStep,
-    /// Steps between refreshes of an automatic time step. Default 100.
+    /// Steps between refreshes of an automatic time step (it is also
+    /// refreshed at every neighbour-list rebuild). Default 100.
     pub dt_refresh: u32,
     /// Verlet skin as a fraction of the mean disk diameter. Default 0.1. A
     /// larger skin rebuilds less often but keeps more candidate pairs.

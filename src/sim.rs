@@ -105,6 +105,8 @@ pub struct Simulation {
     pool: Option<rayon::ThreadPool>,
     timers: StageTimers,
     rebuilds: u64,
+    /// Whether this step rebuilt the neighbour list.
+    rebuilt: bool,
 }
 
 impl Simulation {
@@ -225,6 +227,7 @@ impl Simulation {
             pool,
             timers: StageTimers::default(),
             rebuilds: 0,
+            rebuilt: false,
         };
         for d in 0..n_disks {
             let g = sim.disks.grain[d] as usize;
@@ -305,7 +308,8 @@ impl Simulation {
                 .fold(0.0, Real::max),
             None => 0.0,
         };
-        if 2.0 * disp >= self.skin || disp + wall_disp >= self.skin {
+        self.rebuilt = 2.0 * disp >= self.skin || disp + wall_disp >= self.skin;
+        if self.rebuilt {
             self.rebuild();
         }
     }
@@ -384,7 +388,7 @@ impl Simulation {
     /// next step.
     fn update_time_step(&mut self) {
         if let TimeStep::Auto { factor, .. } = self.params.dt {
-            if self.step.is_multiple_of(self.params.dt_refresh as u64) {
+            if self.step.is_multiple_of(self.params.dt_refresh as u64) || self.rebuilt {
                 let (tc, g) = self.critical_step();
                 self.dt = factor * tc;
                 self.dt_limiter = g;

@@ -3,9 +3,11 @@
 //! `k_n + k_s` over the grain's contacts (`k_wall` for a wall contact; one
 //! `k_n` when it has none) and `K_r = Σ k_s·|r_c|² + k_n·(r_c × n)²` over
 //! contacts at arm `r_c` from the centre of mass (a grain without contacts
-//! gets `K_r = k_n·ρ²`, ρ its largest extent). Per disk (`disk` mode, the
-//! paper's over-conservative bound): the paper's scaled disk mass against
-//! the disk's own contact stiffness.
+//! gets `K_r = k_n·ρ²`, ρ its largest extent). `K_t` is never taken below
+//! one `k_n`: a grain touching only a wall (`k_wall = 0.1·k_n`) may touch a
+//! grain at the next step, long before the next refresh. Per disk (`disk`
+//! mode, the paper's over-conservative bound): the paper's scaled disk mass
+//! against the disk's own contact stiffness, again at least one `k_n`.
 
 use crate::contact::Contacts;
 use crate::math::{cross, Real};
@@ -94,7 +96,7 @@ impl TimeStepper {
                 continue;
             }
             let (kt, kr) = if self.kt[g] > 0.0 {
-                (self.kt[g], self.kr[g])
+                (self.kt[g].max(params.kn), self.kr[g])
             } else {
                 let reach = grains
                     .disks(g)

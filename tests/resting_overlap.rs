@@ -18,7 +18,21 @@ fn settle(spec: GrainSpec, lowest_radius: f64) -> (f64, f64) {
         walls: Some(Walls::new([-0.01, 0.01, 0.0, 0.02]).unwrap()),
     };
     let mut sim = Simulation::new(scene).unwrap();
-    sim.run(40_000).unwrap();
+    // Settle: until the grain has stopped (kinetic energy 1e-12 of m·g·r).
+    let scale = sim.grains().mass[0] * 9.81 * lowest_radius;
+    let mut steps = 0;
+    loop {
+        sim.run(5_000).unwrap();
+        steps += 5_000;
+        if sim.kinetic_energy() < 1e-12 * scale {
+            break;
+        }
+        assert!(
+            steps < 1_000_000,
+            "did not settle: kinetic energy {:.3e} J",
+            sim.kinetic_energy()
+        );
+    }
     let m = sim.grains().mass[0];
     let lowest = sim
         .disks()

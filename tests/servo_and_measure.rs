@@ -152,3 +152,28 @@ fn critical_step_per_clump_and_per_disk() {
     );
     assert!(clump > disk);
 }
+
+#[test]
+fn a_grain_on_a_soft_wall_keeps_the_grain_contact_time_step() {
+    // Regression: a disk touching only a wall (k_wall = 0.1·k_n) once got a
+    // step √10 too long, and the next grain contact blew the run up.
+    let r = 1e-3;
+    let scene = Scene {
+        params: Params {
+            gravity: Vec2::new(0.0, -9.81),
+            ..Params::default()
+        },
+        grains: vec![GrainSpec::disk(Vec2::new(0.0, r - 1e-8), r)],
+        walls: Some(grainlab::model::Walls::new([-0.01, 0.01, 0.0, 0.02]).unwrap()),
+    };
+    let mut sim = Simulation::new(scene).unwrap();
+    sim.run(200).unwrap();
+    assert_eq!(sim.walls().unwrap().contacts[2], 1, "resting on the floor");
+    let m = sim.grains().mass[0];
+    let want = 0.8 * (m / sim.params().kn).sqrt();
+    assert!(
+        (sim.dt() - want).abs() < 1e-12 * want,
+        "dt {} vs 0.8·sqrt(m/k_n) {want}",
+        sim.dt()
+    );
+}
