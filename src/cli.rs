@@ -34,4 +34,76 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The shape library: grain outlines of six materials and their disk clumps.
+    Shapes {
+        /// Library directory (default: $GRAINLAB_LIBRARY, else ./shape_library;
+        /// the built-in materials are also compiled in).
+        #[arg(long, global = true)]
+        library: Option<PathBuf>,
+        /// What to do with it.
+        #[command(subcommand)]
+        action: ShapesAction,
+    },
+}
+
+/// `grainlab shapes …`
+#[derive(Debug, Subcommand)]
+pub enum ShapesAction {
+    /// Table of materials: grains, SF and AF (mean ± sd), coverage, disks.
+    List {
+        /// One JSON object per material instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// One grain drawn in the terminal with its numbers.
+    Show {
+        /// Material key, e.g. ottawa_angular.
+        material: String,
+        /// Grain index.
+        #[arg(long, default_value_t = 0)]
+        grain: usize,
+    },
+    /// Fit disks to an outline (CSV of `x,y` rows) and add it to a material.
+    Fit {
+        /// The outline, `x,y` per row, optional header.
+        #[arg(long)]
+        outline: PathBuf,
+        /// Disk budget.
+        #[arg(long, default_value_t = 12, value_parser = clap::value_parser!(u32).range(1..=64))]
+        disks: u32,
+        /// Material to add the grain to (created if new); without it, only show the fit.
+        #[arg(long)]
+        into: Option<String>,
+    },
+    /// Digitise a grain from a PNG silhouette (dark grain, light background), fit it.
+    ImportImage {
+        /// The PNG, one grain per image.
+        image: PathBuf,
+        /// Disk budget.
+        #[arg(long, default_value_t = 12, value_parser = clap::value_parser!(u32).range(1..=64))]
+        disks: u32,
+        /// Material to add the grain to (created if new); without it, only show the fit.
+        #[arg(long)]
+        into: Option<String>,
+    },
+    /// Draw a material's grains with their disks as SVG (the paper's Fig. 1).
+    Svg {
+        /// Material key.
+        material: String,
+        /// Output file.
+        #[arg(short, long)]
+        output: PathBuf,
+    },
+    /// Rebuild the built-in materials' files, bit for bit.
+    Regenerate,
+    /// Mean coverage against the disk budget, for the fit and the plain
+    /// greedy-inscribed baseline.
+    Coverage {
+        /// Grains per material to fit (the first N).
+        #[arg(long, default_value_t = 8)]
+        grains: usize,
+        /// Disk budgets.
+        #[arg(long, value_delimiter = ',', default_value = "1,3,5,8,12,20,32")]
+        budgets: Vec<usize>,
+    },
 }

@@ -36,6 +36,7 @@ pub mod measure;
 pub mod model;
 pub mod params;
 pub mod scene;
+pub mod shapes;
 pub mod sim;
 pub mod timestep;
 

@@ -1,0 +1,277 @@
+//! Grain outlines: closed, simple polygons and the geometry the shape
+//! library needs — area, centroid, equal-arc resampling, containment,
+//! distance to the boundary, convex hull. The only place outside the
+//! contact code that calls parry (`parry2d-f64`).
+
+use crate::math::{cross, Real, Vec2};
+use parry2d_f64::math::Point;
+use parry2d_f64::query::PointQuery;
+use parry2d_f64::shape::Polyline;
+
+/// Why a list of points is not a usable outline.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OutlineError {
+    /// Fewer than three distinct points.
+    #[error("an outline needs at least 3 distinct points, got {0}")]
+    TooFewPoints(usize),
+    /// A coordinate is NaN or infinite.
+    #[error("point {0} is not finite")]
+    NotFinite(usize),
+    /// Two edges cross.
+    #[error("the outline crosses itself: edge {0} meets edge {1}")]
+    SelfIntersecting(usize, usize),
+    /// The enclosed area is zero.
+    #[error("the outline encloses no area")]
+    ZeroArea,
+}
+
+/// A closed, simple polygon, counter-clockwise (the last point joins the first).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outline {
+    points: Vec<Vec2>,
+}
+
+fn signed_area(p: &[Vec2]) -> Real {
+    let n = p.len();
+    0.5 * (0..n).map(|i| cross(p[i], p[(i + 1) % n])).sum::<Real>()
+}
+
+impl Outline {
+    /// Checks and orients a polygon: at least three distinct points (a
+    /// repeated closing point is dropped), finite, simple (no two edges
+    /// cross), with area.
+    pub fn new(points: Vec<Vec2>) -> Result<Outline, OutlineError> {
+        let mut p: Vec<Vec2> = Vec::with_capacity(points.len());
+        for (k, q) in points.iter().enumerate() {
+            if !(q.x.is_finite() && q.y.is_finite()) {
+                return Err(OutlineError::NotFinite(k));
+            }
+            if p.last() != Some(q) {
+                p.push(*q);
+            }
+        }
+        while p.len() > 1 && p.first() == p.last() {
+            p.pop();
+        }
+        if p.len() < 3 {
+            return Err(OutlineError::TooFewPoints(p.len()));
+        }
+        let n = p.len();
+        let scale = p.iter().map(|q| q.norm()).fold(0.0, Real::max).max(1e-300);
+        for i in 0..n {
+            for j in i + 1..n {
+                // Adjacent edges share a vertex; skip them.
+                if j == i + 1 || (i == 0 && j == n - 1) {
+                    continue;
+                }
+                let (a, b) = (Point::from(p[i]), Point::from(p[(i + 1) % n]));
+                let (c, d) = (Point::from(p[j]), Point::from(p[(j + 1) % n]));
+                if parry2d_f64::utils::segments_intersection2d(&a, &b, &c, &d, 1e-12 * scale)
+                    .is_some()
+                {
+                    return Err(OutlineError::SelfIntersecting(i, j));
+                }
+            }
+        }
+        let a = signed_area(&p);
+        if a.abs() <= 1e-14 * scale * scale {
+            return Err(OutlineError::ZeroArea);
+        }
+        if a < 0.0 {
+            p.reverse();
+        }
+        Ok(Outline { points: p })
+    }
+
+    /// The vertices, counter-clockwise.
+    pub fn points(&self) -> &[Vec2] {
+        &self.points
+    }
+
+    /// Enclosed area.
+    pub fn area(&self) -> Real {
+        signed_area(&self.points)
+    }
+
+    /// Area centroid.
+    pub fn centroid(&self) -> Vec2 {
+        let p = &self.points;
+        let n = p.len();
+        let mut c = Vec2::zeros();
+        for i in 0..n {
+            let (a, b) = (p[i], p[(i + 1) % n]);
+            c += (a + b) * cross(a, b);
+        }
+        c / (6.0 * self.area())
+    }
+
+    /// Polar second moment of area about the centroid.
+    pub fn polar_moment(&self) -> Real {
+        let c = self.centroid();
+        let p: Vec<Vec2> = self.points.iter().map(|q| q - c).collect();
+        let n = p.len();
+        let mut j = 0.0;
+        for i in 0..n {
+            let (a, b) = (p[i], p[(i + 1) % n]);
+            j += cross(a, b) * (a.norm_squared() + a.dot(&b) + b.norm_squared());
+        }
+        j / 12.0
+    }
+
+    /// Perimeter.
+    pub fn perimeter(&self) -> Real {
+        let p = &self.points;
+        (0..p.len())
+            .map(|i| (p[(i + 1) % p.len()] - p[i]).norm())
+            .sum()
+    }
+
+    /// The same shape scaled to unit area, its centroid at the origin.
+    pub fn normalized(&self) -> Outline {
+        let c = self.centroid();
+        let s = 1.0 / self.area().sqrt();
+        Outline {
+            points: self.points.iter().map(|q| (q - c) * s).collect(),
+        }
+    }
+
+    /// Transformed copy: scaled by `s`, then rotated by `theta`, then moved by `t`.
+    pub fn transformed(&self, s: Real, theta: Real, t: Vec2) -> Outline {
+        let (sn, cs) = theta.sin_cos();
+        Outline {
+            points: self
+                .points
+                .iter()
+                .map(|q| t + s * Vec2::new(cs * q.x - sn * q.y, sn * q.x + cs * q.y))
+                .collect(),
+        }
+    }
+
+    /// `n` points at equal arc length along the boundary, starting at the
+    /// first vertex, counter-clockwise.
+    pub fn resample(&self, n: usize) -> Vec<Vec2> {
+        let p = &self.points;
+        let m = p.len();
+        let total = self.perimeter();
+        let step = total / n as Real;
+        let mut out = Vec::with_capacity(n);
+        let (mut edge, mut along) = (0usize, 0.0);
+        for k in 0..n {
+            let target = k as Real * step;
+            loop {
+                let len = (p[(edge + 1) % m] - p[edge]).norm();
+                if along + len >= target || edge == m - 1 {
+                    let t = if len > 0.0 {
+                        ((target - along) / len).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    out.push(p[edge] + t * (p[(edge + 1) % m] - p[edge]));
+                    break;
+                }
+                along += len;
+                edge += 1;
+            }
+        }
+        out
+    }
+
+    /// Whether `q` is inside.
+    pub fn contains(&self, q: Vec2) -> bool {
+        let poly: Vec<Point<Real>> = self.points.iter().map(|v| Point::from(*v)).collect();
+        parry2d_f64::utils::point_in_poly2d(&Point::from(q), &poly)
+    }
+
+    /// The boundary as a query structure (distance, containment).
+    pub fn boundary(&self) -> Boundary {
+        let n = self.points.len() as u32;
+        let vertices: Vec<Point<Real>> = self.points.iter().map(|v| Point::from(*v)).collect();
+        let indices = (0..n).map(|i| [i, (i + 1) % n]).collect();
+        Boundary {
+            line: Polyline::new(vertices.clone(), Some(indices)),
+            poly: vertices,
+        }
+    }
+
+    /// The convex hull, counter-clockwise.
+    pub fn convex_hull(&self) -> Vec<Vec2> {
+        let pts: Vec<Point<Real>> = self.points.iter().map(|v| Point::from(*v)).collect();
+        parry2d_f64::transformation::convex_hull(&pts)
+            .into_iter()
+            .map(|p| p.coords)
+            .collect()
+    }
+
+    /// Area of the convex hull.
+    pub fn convex_hull_area(&self) -> Real {
+        signed_area(&self.convex_hull()).abs()
+    }
+
+    /// Bounding box `(min, max)`.
+    pub fn bounds(&self) -> (Vec2, Vec2) {
+        let mut lo = Vec2::repeat(Real::INFINITY);
+        let mut hi = Vec2::repeat(Real::NEG_INFINITY);
+        for q in &self.points {
+            lo = lo.inf(q);
+            hi = hi.sup(q);
+        }
+        (lo, hi)
+    }
+}
+
+/// An outline's boundary prepared for many point queries.
+pub struct Boundary {
+    line: Polyline,
+    poly: Vec<Point<Real>>,
+}
+
+impl Boundary {
+    /// Distance from `q` to the boundary (positive inside and outside).
+    pub fn distance(&self, q: Vec2) -> Real {
+        self.line.distance_to_local_point(&Point::from(q), false)
+    }
+
+    /// Whether `q` is inside.
+    pub fn contains(&self, q: Vec2) -> bool {
+        parry2d_f64::utils::point_in_poly2d(&Point::from(q), &self.poly)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn square_geometry_and_validation() {
+        let sq = Outline::new(vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.0, 2.0),
+            Vec2::new(2.0, 2.0),
+            Vec2::new(2.0, 0.0),
+        ])
+        .unwrap();
+        assert!(
+            (sq.area() - 4.0).abs() < 1e-12,
+            "oriented counter-clockwise"
+        );
+        assert!((sq.centroid() - Vec2::new(1.0, 1.0)).norm() < 1e-12);
+        assert!((sq.polar_moment() - 4.0 * 8.0 / 12.0).abs() < 1e-12);
+        let b = sq.boundary();
+        assert!((b.distance(Vec2::new(1.0, 0.5)) - 0.5).abs() < 1e-12);
+        assert!(b.contains(Vec2::new(1.0, 1.0)) && !b.contains(Vec2::new(3.0, 1.0)));
+        let r = sq.resample(8);
+        assert_eq!(r.len(), 8);
+        assert!((sq.normalized().area() - 1.0).abs() < 1e-12);
+        let bow = Outline::new(vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(0.0, 1.0),
+        ]);
+        assert!(matches!(bow, Err(OutlineError::SelfIntersecting(..))));
+        assert!(matches!(
+            Outline::new(vec![Vec2::zeros(), Vec2::x()]),
+            Err(OutlineError::TooFewPoints(2))
+        ));
+    }
+}

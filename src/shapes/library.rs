@@ -1,0 +1,443 @@
+//! The shape library: one TOML file per material in `shape_library/`, each
+//! grain with its unit-area outline, fitted disks, descriptors, fit quality,
+//! mass properties and provenance. The six built-in materials are generated
+//! (see [`super::generate`]) by [`build_material`]; `grainlab shapes
+//! regenerate` rewrites their files bit for bit. Grains imported from
+//! outlines or images carry the file they came from.
+
+use super::descriptors::{describe, Descriptors};
+use super::fit::{fit, FitParams};
+use super::generate::{generate, GeneratorParams};
+use crate::error::InputError;
+use crate::geometry::Outline;
+use crate::math::{Real, Vec2};
+use crate::model::clump::{mass_properties, union_moments};
+use crate::model::DiskShape;
+use crate::params::MassModel;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A built-in material: how its grains are generated.
+#[derive(Debug, Clone, Copy)]
+pub struct Material {
+    /// File stem and command-line name, e.g. `ottawa_angular`.
+    pub key: &'static str,
+    /// Display name, as in the paper.
+    pub name: &'static str,
+    /// What the generator imitates.
+    pub description: &'static str,
+    /// Generator seed.
+    pub seed: u64,
+    /// Generator controls.
+    pub params: GeneratorParams,
+}
+
+/// Grains generated per built-in material.
+pub const GRAINS_PER_MATERIAL: u32 = 32;
+
+/// The six materials of the paper, from the roundest to the most angular.
+pub const MATERIALS: [Material; 6] = [
+    Material {
+        key: "glass_beads",
+        name: "Rounded Glass Beads",
+        description: "manufactured spheres: near-circular, smooth",
+        seed: 1,
+        params: GeneratorParams {
+            elongation: 0.02,
+            elongation_sd: 0.01,
+            irregularity: 0.005,
+            corners_min: 0,
+            corners_max: 0,
+            rounding: 0.0,
+            roughness: 0.0002,
+        },
+    },
+    Material {
+        key: "ottawa_rounded",
+        name: "Ottawa Rounded Sand",
+        description: "well-rounded natural quartz sand",
+        seed: 2,
+        params: GeneratorParams {
+            elongation: 0.12,
+            elongation_sd: 0.06,
+            irregularity: 0.03,
+            corners_min: 7,
+            corners_max: 9,
+            rounding: 0.45,
+            roughness: 0.0008,
+        },
+    },
+    Material {
+        key: "michigan_dune",
+        name: "Michigan Dune Sand",
+        description: "wind-rounded dune sand, slightly more elongated",
+        seed: 3,
+        params: GeneratorParams {
+            elongation: 0.22,
+            elongation_sd: 0.1,
+            irregularity: 0.05,
+            corners_min: 6,
+            corners_max: 8,
+            rounding: 0.35,
+            roughness: 0.0012,
+        },
+    },
+    Material {
+        key: "syncrude_tailings",
+        name: "Syncrude Tailings Sand",
+        description: "processed tailings sand, sub-angular",
+        seed: 4,
+        params: GeneratorParams {
+            elongation: 0.28,
+            elongation_sd: 0.12,
+            irregularity: 0.06,
+            corners_min: 5,
+            corners_max: 8,
+            rounding: 0.16,
+            roughness: 0.0018,
+        },
+    },
+    Material {
+        key: "daytona_beach",
+        name: "Daytona Beach Sand",
+        description: "beach sand with shell fragments, sub-angular to angular",
+        seed: 5,
+        params: GeneratorParams {
+            elongation: 0.32,
+            elongation_sd: 0.14,
+            irregularity: 0.07,
+            corners_min: 5,
+            corners_max: 8,
+            rounding: 0.12,
+            roughness: 0.0025,
+        },
+    },
+    Material {
+        key: "ottawa_angular",
+        name: "Ottawa Angular Sand",
+        description: "crushed quartz: the most irregular in form and angularity",
+        seed: 6,
+        params: GeneratorParams {
+            elongation: 0.55,
+            elongation_sd: 0.2,
+            irregularity: 0.1,
+            corners_min: 4,
+            corners_max: 7,
+            rounding: 0.05,
+            roughness: 0.003,
+        },
+    },
+];
+
+/// Looks a built-in material up by key.
+pub fn builtin(key: &str) -> Option<&'static Material> {
+    MATERIALS.iter().find(|m| m.key == key)
+}
+
+/// Mass properties of a grain at unit density and thickness, unit area.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassRecord {
+    /// Area of the union of the disks (the outline's is 1).
+    pub union_area: Real,
+    /// Polar moment of the outline itself about its centroid.
+    pub inertia_outline: Real,
+    /// Polar moment of the disk union (`exact` model) about its centroid.
+    pub inertia_exact: Real,
+    /// Polar moment by the paper's Eq. 1 (`paper` model).
+    pub inertia_paper: Real,
+    /// Centroid of the disk union (the outline's is the origin).
+    pub centroid_exact: [Real; 2],
+    /// Centroid by the paper's model.
+    pub centroid_paper: [Real; 2],
+}
+
+/// One grain of a library file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GrainRecord {
+    /// Index within the file.
+    pub id: u32,
+    /// Where the outline came from.
+    pub provenance: String,
+    /// Shape descriptors of the outline.
+    pub descriptors: Descriptors,
+    /// Fraction of the outline's area the disks cover.
+    pub coverage: Real,
+    /// Largest outline-to-union distance over the equivalent diameter.
+    pub max_gap: Real,
+    /// Mass properties, both models.
+    pub mass: MassRecord,
+    /// The outline, unit area about its centroid, counter-clockwise.
+    pub outline: Vec<[Real; 2]>,
+    /// The fitted disks `[x, y, r]` in the same frame.
+    pub disks: Vec<[Real; 3]>,
+}
+
+impl GrainRecord {
+    /// Builds a record: fits the outline (normalised to unit area) and
+    /// measures everything.
+    pub fn build(
+        id: u32,
+        provenance: String,
+        outline: &Outline,
+        fit_params: &FitParams,
+    ) -> GrainRecord {
+        let outline = outline.normalized();
+        let f = fit(&outline, fit_params);
+        let exact = mass_properties(&f.disks, MassModel::Exact, 1.0, 1.0, Some(1.0));
+        let paper = mass_properties(&f.disks, MassModel::Paper, 1.0, 1.0, Some(1.0));
+        GrainRecord {
+            id,
+            provenance,
+            descriptors: describe(&outline),
+            coverage: f.coverage,
+            max_gap: f.max_gap,
+            mass: MassRecord {
+                union_area: union_moments(&f.disks).area,
+                inertia_outline: outline.polar_moment(),
+                inertia_exact: exact.inertia,
+                inertia_paper: paper.inertia,
+                centroid_exact: [exact.centroid.x, exact.centroid.y],
+                centroid_paper: [paper.centroid.x, paper.centroid.y],
+            },
+            outline: outline.points().iter().map(|p| [p.x, p.y]).collect(),
+            disks: f
+                .disks
+                .iter()
+                .map(|d| [d.offset.x, d.offset.y, d.radius])
+                .collect(),
+        }
+    }
+
+    /// The fitted disks.
+    pub fn disk_shapes(&self) -> Vec<DiskShape> {
+        self.disks
+            .iter()
+            .map(|d| DiskShape {
+                offset: Vec2::new(d[0], d[1]),
+                radius: d[2],
+            })
+            .collect()
+    }
+
+    /// The outline.
+    pub fn outline(&self) -> Result<Outline, crate::geometry::OutlineError> {
+        Outline::new(self.outline.iter().map(|p| Vec2::new(p[0], p[1])).collect())
+    }
+}
+
+/// How the generated grains of a file were made.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeneratorRecord {
+    /// The procedure, with its version.
+    pub procedure: String,
+    /// Seed.
+    pub seed: u64,
+    /// Controls.
+    pub params: GeneratorParams,
+    /// Disk budget and tolerance of the fit.
+    pub disk_budget: usize,
+    /// Tolerance of the fit over the equivalent diameter.
+    pub fit_tolerance: Real,
+}
+
+/// One material's file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialFile {
+    /// Display name.
+    pub material: String,
+    /// File stem.
+    pub key: String,
+    /// What it is.
+    pub description: String,
+    /// How generated grains were made, if any were.
+    pub generator: Option<GeneratorRecord>,
+    /// The grains.
+    #[serde(rename = "grain")]
+    pub grains: Vec<GrainRecord>,
+}
+
+/// The name of the generation procedure written into the files.
+pub const PROCEDURE: &str =
+    "grainlab rounded-random-polygon outlines v1 (see src/shapes/generate.rs)";
+
+/// Generates a built-in material's file.
+pub fn build_material(m: &Material, fit_params: &FitParams) -> MaterialFile {
+    use rayon::prelude::*;
+    // Each grain has its own random stream: generating them in parallel
+    // gives the same file.
+    let grains = (0..GRAINS_PER_MATERIAL)
+        .into_par_iter()
+        .map(|i| {
+            let outline = generate(&m.params, m.seed, i);
+            GrainRecord::build(
+                i,
+                format!("generated: seed {}, grain {i}", m.seed),
+                &outline,
+                fit_params,
+            )
+        })
+        .collect();
+    MaterialFile {
+        material: m.name.to_string(),
+        key: m.key.to_string(),
+        description: m.description.to_string(),
+        generator: Some(GeneratorRecord {
+            procedure: PROCEDURE.to_string(),
+            seed: m.seed,
+            params: m.params,
+            disk_budget: fit_params.budget,
+            fit_tolerance: fit_params.tolerance,
+        }),
+        grains,
+    }
+}
+
+impl MaterialFile {
+    /// Serialises to TOML.
+    pub fn to_toml(&self) -> String {
+        let mut s = format!(
+            "# grainlab shape library: {}.\n# Outlines and disks are normalised to unit area about the outline's centroid.\n",
+            self.material
+        );
+        // Compact TOML, with the point arrays one point per line.
+        for line in toml::to_string(self)
+            .expect("library files serialise")
+            .lines()
+        {
+            if line.starts_with("outline = [[") || line.starts_with("disks = [[") {
+                let (key, rest) = line.split_once(" = [").expect("an array");
+                s.push_str(key);
+                s.push_str(" = [\n    ");
+                s.push_str(&rest[..rest.len() - 1].replace("], [", "],\n    ["));
+                s.push_str(",\n]\n");
+            } else {
+                s.push_str(line);
+                s.push('\n');
+            }
+        }
+        s
+    }
+
+    /// Parses and checks a file: every outline a simple polygon of unit
+    /// area (within 1e-3), every disk radius positive.
+    pub fn parse(text: &str, path: &Path) -> Result<MaterialFile, InputError> {
+        let file: MaterialFile = toml::from_str(text).map_err(|e| InputError::File {
+            path: path.to_path_buf(),
+            line: e.span().map(|s| text[..s.start].lines().count().max(1)),
+            message: e.message().to_string(),
+        })?;
+        for g in &file.grains {
+            let bad = |message: String| InputError::File {
+                path: path.to_path_buf(),
+                line: None,
+                message: format!("grain {}: {message}", g.id),
+            };
+            let outline = g.outline().map_err(|e| bad(format!("outline: {e}")))?;
+            let area = outline.area();
+            if (area - 1.0).abs() > 1e-3 {
+                return Err(bad(format!(
+                    "outline area {area:.6}, expected 1 (unit area) within 1e-3"
+                )));
+            }
+            if g.disks.is_empty()
+                || g.disks.iter().any(|d| {
+                    !(d[2].is_finite() && d[2] > 0.0 && d[0].is_finite() && d[1].is_finite())
+                })
+            {
+                return Err(bad(
+                    "needs at least one disk, each with a finite centre and radius > 0".into(),
+                ));
+            }
+        }
+        Ok(file)
+    }
+
+    /// Reads and checks a file.
+    pub fn read(path: &Path) -> Result<MaterialFile, InputError> {
+        let text = std::fs::read_to_string(path).map_err(|e| InputError::File {
+            path: path.to_path_buf(),
+            line: None,
+            message: format!("cannot read: {e}"),
+        })?;
+        MaterialFile::parse(&text, path)
+    }
+
+    /// Writes atomically (temporary file, then rename).
+    pub fn write(&self, path: &Path) -> std::io::Result<()> {
+        let tmp = path.with_extension("toml.tmp");
+        std::fs::write(&tmp, self.to_toml())?;
+        std::fs::rename(&tmp, path)
+    }
+}
+
+/// The library directory: `--library DIR`, else `$GRAINLAB_LIBRARY`, else
+/// `shape_library/` in the current directory.
+pub fn library_dir(arg: Option<&Path>) -> PathBuf {
+    arg.map(Path::to_path_buf)
+        .or_else(|| std::env::var_os("GRAINLAB_LIBRARY").map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from("shape_library"))
+}
+
+/// Loads material `key` from the library directory, or the built-in copy
+/// compiled into the binary when the directory has no such file.
+pub fn load(dir: &Path, key: &str) -> Result<MaterialFile, InputError> {
+    let path = dir.join(format!("{key}.toml"));
+    if path.exists() {
+        return MaterialFile::read(&path);
+    }
+    match embedded(key) {
+        Some(text) => MaterialFile::parse(text, &path),
+        None => Err(InputError::range(
+            "material",
+            key,
+            &format!(
+                "unknown; built in: {}; or a file {}",
+                keys().join(", "),
+                path.display()
+            ),
+        )),
+    }
+}
+
+/// Keys of the built-in materials.
+pub fn keys() -> Vec<&'static str> {
+    MATERIALS.iter().map(|m| m.key).collect()
+}
+
+/// Every material available: the built-ins, plus other `*.toml` files in
+/// the directory, sorted built-ins first.
+pub fn available(dir: &Path) -> Vec<String> {
+    let mut out: Vec<String> = keys().into_iter().map(String::from).collect();
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        let mut extra: Vec<String> = rd
+            .filter_map(|e| e.ok())
+            .filter_map(|e| {
+                let p = e.path();
+                if p.extension()? != "toml" {
+                    return None;
+                }
+                Some(p.file_stem()?.to_string_lossy().into_owned())
+            })
+            .filter(|k| !out.contains(k))
+            .collect();
+        extra.sort();
+        out.extend(extra);
+    }
+    out
+}
+
+fn embedded(key: &str) -> Option<&'static str> {
+    Some(match key {
+        "glass_beads" => include_str!("../../shape_library/glass_beads.toml"),
+        "ottawa_rounded" => include_str!("../../shape_library/ottawa_rounded.toml"),
+        "michigan_dune" => include_str!("../../shape_library/michigan_dune.toml"),
+        "syncrude_tailings" => include_str!("../../shape_library/syncrude_tailings.toml"),
+        "daytona_beach" => include_str!("../../shape_library/daytona_beach.toml"),
+        "ottawa_angular" => include_str!("../../shape_library/ottawa_angular.toml"),
+        _ => return None,
+    })
+}

@@ -1,0 +1,11 @@
+//! The shape library (SPEC §3): grain outlines generated or imported, their
+//! descriptors, the disk clumps fitted to them, and the per-material
+//! library files.
+
+pub mod descriptors;
+pub mod draw;
+pub mod fit;
+pub mod generate;
+pub mod image;
+pub mod library;
+pub mod svg;
