@@ -34,6 +34,38 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run a preset headless: prepare and consolidate the sample, write the
+    /// history, summary, final state and figures into `--out`.
+    Run {
+        /// The preset (TOML).
+        preset: PathBuf,
+        /// Output directory (created).
+        #[arg(long)]
+        out: PathBuf,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+        /// Write a resumable checkpoint every this many steps.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        checkpoint_every: Option<u64>,
+        /// Shape library directory (default: $GRAINLAB_LIBRARY, else ./shape_library, else built in).
+        #[arg(long)]
+        library: Option<PathBuf>,
+    },
+    /// Continue an interrupted run from the last checkpoint in its directory.
+    Resume {
+        /// The run's output directory.
+        dir: PathBuf,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+        /// Write a resumable checkpoint every this many steps.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        checkpoint_every: Option<u64>,
+        /// Shape library directory.
+        #[arg(long)]
+        library: Option<PathBuf>,
+    },
     /// The shape library: grain outlines of six materials and their disk clumps.
     Shapes {
         /// Library directory (default: $GRAINLAB_LIBRARY, else ./shape_library;

@@ -341,3 +341,168 @@ fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
     std::fs::write(&tmp, text)?;
     std::fs::rename(&tmp, path)
 }
+
+/// `grainlab run`.
+pub fn run(
+    preset_path: &Path,
+    out: &Path,
+    quiet: bool,
+    checkpoint_every: Option<u64>,
+    library: Option<&Path>,
+) -> Result<(), Fail> {
+    use grainlab::io::preset::Preset;
+    let preset = Preset::read(preset_path)?;
+    let lib = library::library_dir(library);
+    let preset_dir = preset_path.parent().unwrap_or(Path::new("."));
+    let run = preset.build(&lib, preset_dir)?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| Fail::Input(format!("{}: cannot create: {e}", out.display())))?;
+    let text = std::fs::read_to_string(preset_path)
+        .map_err(|e| Fail::Input(format!("{}: {e}", preset_path.display())))?;
+    write_atomic(&out.join("preset.toml"), &text)
+        .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))?;
+    let _ = std::fs::remove_file(out.join("checkpoint.json"));
+    drive(
+        run,
+        &preset,
+        &preset_path.display().to_string(),
+        out,
+        quiet,
+        checkpoint_every,
+    )
+}
+
+/// `grainlab resume`.
+pub fn resume(
+    dir: &Path,
+    quiet: bool,
+    checkpoint_every: Option<u64>,
+    library: Option<&Path>,
+) -> Result<(), Fail> {
+    use grainlab::io::preset::Preset;
+    use grainlab::protocol::{Run, RunCheckpoint};
+    let preset = Preset::read(&dir.join("preset.toml"))?;
+    let lib = library::library_dir(library);
+    let ck = dir.join("checkpoint.json");
+    let text = std::fs::read_to_string(&ck).map_err(|e| {
+        Fail::Input(format!(
+            "{}: cannot read ({e}); was the run started with --checkpoint-every?",
+            ck.display()
+        ))
+    })?;
+    let c: RunCheckpoint =
+        serde_json::from_str(&text).map_err(|e| Fail::Input(format!("{}: {e}", ck.display())))?;
+    let run = Run::restore(c, preset.material(&lib)?)?;
+    drive(
+        run,
+        &preset,
+        &dir.join("preset.toml").display().to_string(),
+        dir,
+        quiet,
+        checkpoint_every,
+    )
+}
+
+fn drive(
+    mut run: grainlab::protocol::Run,
+    preset: &grainlab::io::preset::Preset,
+    preset_path: &str,
+    out: &Path,
+    quiet: bool,
+    checkpoint_every: Option<u64>,
+) -> Result<(), Fail> {
+    use grainlab::io::output;
+    use grainlab::protocol::Status;
+    let t0 = std::time::Instant::now();
+    let n = run.stages().len() as u64;
+    let bar = if quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(1000 * n)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{prefix:>12} [{bar:32}] {percent:>3}% {msg} ETA {eta}",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
+    );
+    let chunk = checkpoint_every.unwrap_or(5_000).min(5_000);
+    let mut since_checkpoint = 0;
+    let result = loop {
+        match run.advance(chunk) {
+            Ok(Status::Finished) => break Ok(()),
+            Ok(Status::WaitingForIncrement) => run.next_increment(),
+            Ok(Status::Running) => {}
+            Err(e) => break Err(e),
+        }
+        since_checkpoint += chunk;
+        if let Some(every) = checkpoint_every {
+            if since_checkpoint >= every {
+                since_checkpoint = 0;
+                let c = serde_json::to_string(&run.checkpoint()).expect("checkpoints serialise");
+                write_atomic(&out.join("checkpoint.json"), &c)
+                    .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))?;
+            }
+        }
+        let stage = run.stages().get(run.current()).map_or("done", |s| s.name());
+        bar.set_prefix(stage.to_string());
+        bar.set_message(format!("step {}", run.total_steps()));
+        bar.set_position((1000.0 * (run.current() as f64 + run.stage_progress())) as u64);
+    };
+    bar.finish_and_clear();
+    let status = match &result {
+        Ok(()) => "finished".to_string(),
+        Err(e) => format!("failed: {e}"),
+    };
+    // Whatever happened, keep what there is.
+    let wall = t0.elapsed().as_secs_f64();
+    let io = |name: &str, text: &str| {
+        write_atomic(&out.join(name), text)
+            .map_err(|e| Fail::Run(format!("{}: {e}", out.join(name).display())))
+    };
+    io("history.csv", &output::history_csv(&run))?;
+    let summary = output::summary(&run, &preset.name, preset_path, preset.seed, &status, wall);
+    io(
+        "summary.json",
+        &serde_json::to_string_pretty(&summary).expect("summaries serialise"),
+    )?;
+    io(
+        "final_state.json",
+        &serde_json::to_string(&run.checkpoint()).expect("checkpoints serialise"),
+    )?;
+    let (csv, bx) = output::packing_csv(run.sim());
+    io("final_packing.csv", &csv)?;
+    if let Some(b) = bx {
+        io("final_packing.box", &b)?;
+    }
+    if preset.output.svg {
+        io("sample.svg", &output::sample_svg(run.sim(), &preset.name))?;
+    }
+    if preset.output.vtk {
+        io("final.vtk", &output::vtk(run.sim()))?;
+    }
+    match result {
+        Ok(()) => {
+            if !quiet {
+                let e = grainlab::measure::void_ratio(run.sim()).unwrap_or(f64::NAN);
+                println!(
+                    "{}: {} grains, e = {:.4}, Z = {:.2}, p' = {:.0} Pa after {} steps ({:.1} s); wrote {}",
+                    preset.name,
+                    run.sim().grains().len(),
+                    e,
+                    grainlab::measure::coordination(run.sim()).z,
+                    summary["wall_stresses"].as_object().map_or(0.0, |m| m.values().filter_map(|v| v.as_f64()).sum::<f64>() / 4.0),
+                    run.total_steps(),
+                    wall,
+                    out.display()
+                );
+            }
+            Ok(())
+        }
+        Err(e) => Err(Fail::Run(format!(
+            "{e} (outputs so far written to {})",
+            out.display()
+        ))),
+    }
+}

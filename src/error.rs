@@ -74,8 +74,8 @@ pub enum SimError {
         /// Initial energy + external work (J).
         budget: Real,
     },
-    /// Two disks (or a disk and a wall) overlap by more than a disk radius.
-    #[error("unstable at step {step}: grain {grain} overlaps {other} by {overlap:.3e} m, more than its disk radius {radius:.3e} m; reduce the time step, the loading rate or the initial overlaps")]
+    /// Two grains (or a grain and a wall) overlap by more than a grain radius.
+    #[error("unstable at step {step}: grain {grain} overlaps {other} by {overlap:.3e} m, more than the radius {radius:.3e} m; reduce the time step, the loading rate or the initial overlaps")]
     DeepOverlap {
         /// The step.
         step: u64,
@@ -85,7 +85,7 @@ pub enum SimError {
         other: String,
         /// The overlap (m).
         overlap: Real,
-        /// The smaller disk radius of the contact (m).
+        /// The radius it exceeds (m): the larger equivalent grain radius.
         radius: Real,
     },
     /// Walls moved past each other.

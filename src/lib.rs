@@ -35,6 +35,8 @@ pub mod math;
 pub mod measure;
 pub mod model;
 pub mod params;
+pub mod prep;
+pub mod protocol;
 pub mod scene;
 pub mod shapes;
 pub mod sim;

@@ -19,6 +19,19 @@ fn main() -> ExitCode {
             json,
         } => commands::bench(&packing, steps, warmup, threads as usize, json),
         cli::Command::Shapes { library, action } => commands::shapes(library.as_deref(), action),
+        cli::Command::Run {
+            preset,
+            out,
+            quiet,
+            checkpoint_every,
+            library,
+        } => commands::run(&preset, &out, quiet, checkpoint_every, library.as_deref()),
+        cli::Command::Resume {
+            dir,
+            quiet,
+            checkpoint_every,
+            library,
+        } => commands::resume(&dir, quiet, checkpoint_every, library.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

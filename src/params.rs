@@ -6,7 +6,8 @@ use crate::error::InputError;
 use crate::math::{Real, Vec2};
 
 /// How the mass, centroid and polar inertia of a clump are computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum MassModel {
     /// `m = rho·t·A_union`, centroid and inertia of the union of the member
     /// disks (overlaps counted once). Exact to round-off.
@@ -19,7 +20,8 @@ pub enum MassModel {
 }
 
 /// Optional viscous damping of the normal contact force.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum NormalDamping {
     /// No viscous damping (default).
     #[default]
@@ -44,7 +46,8 @@ impl NormalDamping {
 }
 
 /// How the time step is chosen.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum TimeStep {
     /// `dt = factor · min tc`, refreshed every `Params::dt_refresh` steps.
     /// `factor` default 0.8 (paper); above ~2 leapfrog is unstable.
@@ -59,7 +62,8 @@ pub enum TimeStep {
 }
 
 /// Which bound on the critical time step (SPEC §1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum DtMode {
     /// Per clump: `tc = min(sqrt(m/K_t), sqrt(I/K_r))` (the paper's fix).
     #[default]
@@ -70,7 +74,7 @@ pub enum DtMode {
 }
 
 /// All engine parameters. `Params::default()` gives SPEC §1.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Params {
     /// Grain density (kg/m³). Default 2650 (quartz).
     pub density: Real,

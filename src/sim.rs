@@ -21,9 +21,11 @@ use crate::error::{InputError, SimError};
 use crate::geometry::{find_wall_candidates, BroadPhase};
 use crate::integrate::{contact_resultant, integrate_grains, place, GrainConsts, StepConsts};
 use crate::math::{rotate, Real, Vec2};
-use crate::model::{clump, DiskKin, Disks, GrainState, Grains, WallDrive, WallSide, Walls};
+use crate::model::{
+    clump, DiskKin, DiskShape, Disks, GrainState, Grains, WallDrive, WallSide, Walls,
+};
 use crate::params::{Params, TimeStep};
-use crate::scene::Scene;
+use crate::scene::{GrainSpec, Scene};
 use crate::timestep::TimeStepper;
 use std::time::{Duration, Instant};
 
@@ -71,7 +73,7 @@ pub struct ContactView {
 }
 
 /// Energy bookkeeping for the instability check.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, serde::Serialize, serde::Deserialize)]
 struct EnergyGuard {
     /// Kinetic + elastic energy and gravitational potential at the baseline.
     baseline: Option<(Real, Real)>,
@@ -167,6 +169,9 @@ impl Simulation {
                 disks.offset.push(d.offset - mp.centroid);
                 disks.paper_mass.push(m);
                 disks.radius.push(d.radius);
+                disks
+                    .grain_radius
+                    .push((area / std::f64::consts::PI).sqrt().max(d.radius));
                 disks.kin.push(DiskKin {
                     r: d.radius,
                     ..Default::default()
@@ -320,6 +325,7 @@ impl Simulation {
         let (kn, k_wall) = (self.params.kn, self.params.k_wall);
         let inv_mass = &self.grains.inv_mass;
         let grain_of = &self.disks.grain;
+        let grain_radius = &self.disks.grain_radius;
         self.broad.find_pairs(
             &self.disks.kin,
             grain_of,
@@ -332,6 +338,7 @@ impl Simulation {
                     0.0
                 }
             },
+            |i, j| grain_radius[i].max(grain_radius[j]),
             &mut self.fresh_pairs,
         );
         let n = self.disks.len();
@@ -458,6 +465,7 @@ impl Simulation {
             contacts: &self.contacts,
             walls: self.walls.as_ref(),
             radius: &self.disks.radius,
+            grain_radius: &self.disks.grain_radius,
             offset: &self.disks.offset,
             consts: GrainConsts {
                 mass: &self.grains.mass,
@@ -572,7 +580,6 @@ impl Simulation {
     }
 
     fn deep_overlap_error(&self) -> SimError {
-        let kin = &self.disks.kin;
         let mut worst: (Real, SimError) = (
             0.0,
             SimError::NonFinite {
@@ -583,7 +590,7 @@ impl Simulation {
             },
         );
         for (p, f) in self.contacts.pairs.iter().zip(&self.contacts.forces) {
-            let r = kin[p.i as usize].r.min(kin[p.j as usize].r);
+            let r = p.limit;
             if f.delta / r > worst.0 || f.delta.is_nan() {
                 worst = (
                     f.delta / r,
@@ -598,7 +605,7 @@ impl Simulation {
             }
         }
         for (c, f) in self.contacts.walls.iter().zip(&self.contacts.wall_forces) {
-            let r = kin[c.disk as usize].r;
+            let r = self.disks.grain_radius[c.disk as usize];
             if f.1 / r > worst.0 {
                 worst = (
                     f.1 / r,
@@ -740,6 +747,183 @@ impl Simulation {
             })
     }
 
+    /// A checkpoint of the whole state.
+    pub fn checkpoint(&self) -> Checkpoint {
+        let g = &self.grains;
+        let d = &self.disks;
+        let specs = (0..g.len())
+            .map(|k| CheckpointGrain {
+                disks: g
+                    .disks(k)
+                    .map(|i| DiskShape {
+                        offset: d.offset[i],
+                        radius: d.radius[i],
+                    })
+                    .collect(),
+                mass: g.mass[k],
+                inertia: g.inertia[k],
+                area: g.area[k],
+                kinematic: g.kinematic[k],
+                paper_mass: g.disks(k).map(|i| d.paper_mass[i]).collect(),
+            })
+            .collect();
+        Checkpoint {
+            params: self.params,
+            specs,
+            states: g.state.clone(),
+            build_pos: d.kin.iter().map(|k| k.p0).collect(),
+            walls: self.walls.clone(),
+            wall_build_pos: self.wall_build_pos,
+            pairs: self.contacts.pairs.clone(),
+            wall_candidates: self.contacts.walls.clone(),
+            skin: self.skin,
+            max_disp2: self.max_disp2,
+            step: self.step,
+            time: self.time,
+            dt: self.dt,
+            dt_limiter: self.dt_limiter,
+            guard: self.guard,
+            rebuilds: self.rebuilds,
+        }
+    }
+
+    /// Continues from a checkpoint.
+    pub fn restore(c: Checkpoint) -> Result<Simulation, InputError> {
+        c.params.validate()?;
+        let mut grains = Grains::default();
+        let mut disks = Disks::default();
+        grains.disk_start.push(0);
+        for (k, spec) in c.specs.iter().enumerate() {
+            let s = c
+                .states
+                .get(k)
+                .ok_or_else(|| InputError::Scene("checkpoint: grain states missing".into()))?;
+            grains.state.push(*s);
+            grains.mass.push(spec.mass);
+            grains.inertia.push(spec.inertia);
+            grains
+                .inv_mass
+                .push(if spec.kinematic { 0.0 } else { 1.0 / spec.mass });
+            grains.inv_inertia.push(if spec.kinematic {
+                0.0
+            } else {
+                1.0 / spec.inertia
+            });
+            grains.area.push(spec.area);
+            grains.kinematic.push(spec.kinematic);
+            for (dk, m) in spec.disks.iter().zip(&spec.paper_mass) {
+                disks.grain.push(k as u32);
+                disks.offset.push(dk.offset);
+                disks.paper_mass.push(*m);
+                disks.radius.push(dk.radius);
+                disks
+                    .grain_radius
+                    .push((spec.area / std::f64::consts::PI).sqrt().max(dk.radius));
+                disks.kin.push(DiskKin {
+                    r: dk.radius,
+                    ..Default::default()
+                });
+            }
+            grains.disk_start.push(disks.len() as u32);
+        }
+        if c.build_pos.len() != disks.len() {
+            return Err(InputError::Scene("checkpoint: disk count mismatch".into()));
+        }
+        for d in 0..disks.len() {
+            let g = disks.grain[d] as usize;
+            place(&mut disks.kin[d], &grains.state[g], disks.offset[d]);
+            disks.kin[d].p0 = c.build_pos[d];
+        }
+        let pool = if c.params.threads > 1 {
+            Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(c.params.threads)
+                    .build()
+                    .map_err(|e| {
+                        InputError::Scene(format!("cannot start {} threads: {e}", c.params.threads))
+                    })?,
+            )
+        } else {
+            None
+        };
+        let kinematic_list = (0..grains.len() as u32)
+            .filter(|&g| grains.kinematic[g as usize])
+            .collect();
+        let n = disks.len();
+        let mut sim = Simulation {
+            params: c.params,
+            grains,
+            disks,
+            walls: c.walls,
+            contacts: Contacts::default(),
+            broad: BroadPhase::default(),
+            fresh_pairs: c.pairs,
+            fresh_walls: c.wall_candidates,
+            wall_build_pos: c.wall_build_pos,
+            skin: c.skin,
+            max_disp2: c.max_disp2,
+            step: c.step,
+            time: c.time,
+            dt: c.dt,
+            dt_limiter: c.dt_limiter,
+            stepper: TimeStepper::default(),
+            guard: c.guard,
+            kinematic_list,
+            pool,
+            timers: StageTimers::default(),
+            rebuilds: c.rebuilds,
+            rebuilt: false,
+        };
+        sim.contacts.merge_pairs(&mut sim.fresh_pairs, n);
+        sim.contacts.set_walls(&mut sim.fresh_walls, n);
+        sim.contacts.loads.resize(n, Default::default());
+        let blocks = if sim.params.threads > 1 {
+            sim.params.threads.min(sim.grains.len() / MIN_BLOCK_GRAINS)
+        } else {
+            1
+        };
+        sim.contacts.set_blocks(blocks, &sim.grains.disk_start);
+        Ok(sim)
+    }
+
+    /// The current configuration as a scene (poses and velocities kept,
+    /// contact history dropped), e.g. to remove or resize grains.
+    pub fn scene_now(&self) -> Scene {
+        let g = &self.grains;
+        let d = &self.disks;
+        let grains = (0..g.len())
+            .map(|k| {
+                let s = &g.state[k];
+                GrainSpec {
+                    disks: g
+                        .disks(k)
+                        .map(|i| DiskShape {
+                            offset: d.offset[i],
+                            radius: d.radius[i],
+                        })
+                        .collect(),
+                    pos: s.pos,
+                    theta: s.theta,
+                    vel: s.vel,
+                    omega: s.omega,
+                    kinematic: g.kinematic[k],
+                    true_area: Some(g.area[k]),
+                }
+            })
+            .collect();
+        Scene {
+            params: self.params,
+            grains,
+            walls: self.walls.clone(),
+        }
+    }
+
+    /// Switches gravity (between steps).
+    pub fn set_gravity(&mut self, g: Vec2) {
+        self.params.gravity = g;
+        self.reset_energy_baseline();
+    }
+
     /// The resultant contact force and torque on grain `g` in the last step
     /// (gravity not included; walls included).
     pub fn contact_resultant(&self, g: usize) -> (Vec2, Real) {
@@ -794,6 +978,7 @@ struct BlockCtx<'a> {
     contacts: &'a Contacts,
     walls: Option<&'a Walls>,
     radius: &'a [Real],
+    grain_radius: &'a [Real],
     offset: &'a [Vec2],
     consts: GrainConsts<'a>,
     step: StepConsts,
@@ -882,7 +1067,7 @@ fn finish_block(
                 c.damp,
             );
             loads[d - d0].f += out.0;
-            deep_wall |= out.1 > k.r;
+            deep_wall |= out.1 > ctx.grain_radius[d];
         }
     }
     // The integrator indexes loads by global disk: hand it a view that
@@ -902,6 +1087,39 @@ fn finish_block(
         max_disp2,
         deep_wall,
     }
+}
+
+/// Everything needed to continue a simulation exactly where it stopped:
+/// restoring it and stepping gives the same bits as never stopping.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Checkpoint {
+    params: Params,
+    specs: Vec<CheckpointGrain>,
+    states: Vec<GrainState>,
+    build_pos: Vec<Vec2>,
+    walls: Option<Walls>,
+    wall_build_pos: [Real; 4],
+    pairs: Vec<Pair>,
+    wall_candidates: Vec<WallCandidate>,
+    skin: Real,
+    max_disp2: Real,
+    step: u64,
+    time: Real,
+    dt: Real,
+    dt_limiter: u32,
+    guard: EnergyGuard,
+    rebuilds: u64,
+}
+
+/// The fixed part of one grain in a checkpoint.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+struct CheckpointGrain {
+    disks: Vec<DiskShape>,
+    mass: Real,
+    inertia: Real,
+    area: Real,
+    kinematic: bool,
+    paper_mass: Vec<Real>,
 }
 
 fn validate_drive(side: WallSide, drive: WallDrive) -> Result<(), InputError> {

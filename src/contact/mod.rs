@@ -10,7 +10,7 @@ use crate::model::DiskKin;
 use law::LawParams;
 
 /// A candidate pair of disks `i < j` of different grains, with its history.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Pair {
     /// First disk.
     pub i: u32,
@@ -18,6 +18,10 @@ pub struct Pair {
     pub j: u32,
     /// Normal dashpot coefficient (N·s/m), mixed once for the pair.
     pub damp: Real,
+    /// An overlap deeper than this (m) means the run has gone unstable: the
+    /// larger equivalent radius of the two grains (a clump's small corner
+    /// disks may be overlapped deeper than their own radius).
+    pub limit: Real,
     /// Shear spring force on disk `i` along the tangent `t = (−n_y, n_x)`
     /// of the normal `n` from `i` to `j` (N): the contact history.
     pub hist: Real,
@@ -77,7 +81,7 @@ pub struct BlockRange {
 }
 
 /// A candidate contact of a disk with a wall.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WallCandidate {
     /// The disk.
     pub disk: u32,
@@ -208,7 +212,7 @@ impl Contacts {
 
     /// Evaluates the contact law on every candidate pair and sums each
     /// disk's pair loads in increasing pair order — on `parallel` blocks
-    /// when asked. Returns whether any overlap exceeds the smaller radius.
+    /// when asked. Returns whether any overlap exceeds its pair's limit.
     ///
     /// Each block scatters its pairs into its own disks. A pair touching a
     /// disk of a later block only marks that disk; [`Contacts::fix_boundary`]
@@ -397,7 +401,7 @@ fn eval_block(
         let (a, b) = (&kin[i], &kin[j]);
         *f = law::disk_disk(p, a, b, law);
         if f.delta > 0.0 {
-            deep |= f.delta > a.r.min(b.r);
+            deep |= f.delta > p.limit;
             let (ti, tj) = law::arm_torques(a.r, b.r, f.delta, p.hist);
             let li = &mut loads[i - d0];
             li.f += f.f;

@@ -19,12 +19,14 @@ impl BroadPhase {
     /// Appends to `out` (cleared first), sorted by `(i, j)`, every pair of
     /// disks `i < j` of different grains whose gap is below `skin`. `damp`
     /// gives the dashpot coefficient of a new pair.
+    #[allow(clippy::too_many_arguments)]
     pub fn find_pairs(
         &mut self,
         kin: &[DiskKin],
         grain_of: &[u32],
         skin: Real,
         damp: impl Fn(usize, usize) -> Real,
+        limit: impl Fn(usize, usize) -> Real,
         out: &mut Vec<Pair>,
     ) {
         out.clear();
@@ -101,6 +103,7 @@ impl BroadPhase {
                     i: i as u32,
                     j,
                     damp: damp(i, j as usize),
+                    limit: limit(i, j as usize),
                     hist: 0.0,
                 });
             }
@@ -168,7 +171,7 @@ mod tests {
         let grain: Vec<u32> = (0..400).map(|d| d / 2).collect();
         let mut bp = BroadPhase::default();
         let mut got = Vec::new();
-        bp.find_pairs(&kin, &grain, 0.005, |_, _| 0.0, &mut got);
+        bp.find_pairs(&kin, &grain, 0.005, |_, _| 0.0, |_, _| 1.0, &mut got);
         let mut want = Vec::new();
         for i in 0..400 {
             for j in i + 1..400 {

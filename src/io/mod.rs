@@ -1,5 +1,7 @@
 //! Files in and out: packings (SPEC §8).
 
+pub mod output;
 pub mod packing;
+pub mod preset;
 
 pub use packing::Packing;

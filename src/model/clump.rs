@@ -13,7 +13,7 @@ use crate::params::MassModel;
 use std::f64::consts::{PI, TAU};
 
 /// One member disk of a clump, in the clump's own frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DiskShape {
     /// Centre in the clump frame (m).
     pub offset: Vec2,

@@ -43,6 +43,9 @@ pub struct Disks {
     /// Radius (m), the same as in `kin`, for readers that must not touch
     /// `kin` while it is being written.
     pub radius: Vec<Real>,
+    /// Equivalent radius of the disk's grain (m): the depth of a wall
+    /// overlap that means the grain went through the wall.
+    pub grain_radius: Vec<Real>,
 }
 
 impl Disks {
@@ -57,7 +60,7 @@ impl Disks {
 }
 
 /// The changing state of one grain.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct GrainState {
     /// Centre of mass (m).
     pub pos: Vec2,

@@ -57,7 +57,7 @@ impl WallSide {
 /// A stress servo: `v = G·(σ_target − σ)` inward with
 /// `G = gain·L·t / (k_wall·N_c·dt)`, capped at `max_speed` (SPEC §5). `σ` is
 /// the elastic wall stress (dashpots excluded), equal to the total at rest.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Servo {
     /// Target wall stress (Pa), compression positive.
     pub target: Real,
@@ -68,7 +68,7 @@ pub struct Servo {
 }
 
 /// How one wall moves.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub enum WallDrive {
     /// Does not move.
     #[default]
@@ -80,7 +80,7 @@ pub enum WallDrive {
 }
 
 /// The box walls.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Walls {
     /// Positions `[xmin, xmax, ymin, ymax]` (m).
     pub pos: [Real; 4],

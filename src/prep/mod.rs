@@ -1,0 +1,5 @@
+//! Building samples (SPEC §2, §4): grain sizes, initial placements, and the
+//! conversion of circles into clumps of the shape library.
+
+pub mod build;
+pub mod psd;

@@ -1,0 +1,122 @@
+//! The history of a run (SPEC §7): one row per recording interval and at
+//! every stage change, with strains, stresses, pore pressure, void ratio,
+//! coordination, unbalanced force, kinetic energy and time step.
+
+use crate::math::Real;
+use crate::measure;
+use crate::sim::Simulation;
+
+/// One row of `history.csv`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HistoryRow {
+    /// Steps since the start of the run.
+    pub step: u64,
+    /// Simulated time since the start of the run (s).
+    pub time: Real,
+    /// Stage name.
+    pub stage: String,
+    /// Load cycle, in halves (0 before cycling).
+    pub cycle: Real,
+    /// Horizontal strain since the stage started, compression positive.
+    pub eps_x: Real,
+    /// Vertical strain since the stage started, compression positive.
+    pub eps_y: Real,
+    /// Shear strain `eps_y − eps_x`.
+    pub gamma: Real,
+    /// Mean stress on the left and right walls (Pa).
+    pub sigma_x: Real,
+    /// Mean stress on the bottom and top walls (Pa).
+    pub sigma_y: Real,
+    /// Mean effective stress `(σx+σy)/2` (Pa).
+    pub p: Real,
+    /// Deviator `(σy−σx)/2` (Pa).
+    pub q: Real,
+    /// Pore pressure `p0' − p'` (Pa); 0 before a reference p0' exists.
+    pub u: Real,
+    /// `u/p0'`.
+    pub r_u: Real,
+    /// Void ratio.
+    pub e: Real,
+    /// Coordination number.
+    pub z: Real,
+    /// Unbalanced-force ratio.
+    pub ubf: Real,
+    /// Kinetic energy (J).
+    pub ke: Real,
+    /// Time step (s).
+    pub dt: Real,
+}
+
+/// The CSV header, SPEC §7 order.
+pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt";
+
+impl HistoryRow {
+    /// Measures a row. `reference` is the box `(width, height)` strains are
+    /// measured from; `p0` the reference mean stress for `u` (0: none).
+    pub fn measure(
+        sim: &Simulation,
+        step: u64,
+        time: Real,
+        stage: &str,
+        cycle: Real,
+        reference: (Real, Real),
+        p0: Real,
+    ) -> HistoryRow {
+        let (sx, sy, ex, ey) = match (measure::wall_stresses(sim), sim.walls()) {
+            (Some(s), Some(w)) => (
+                0.5 * (s[0] + s[1]),
+                0.5 * (s[2] + s[3]),
+                1.0 - w.width() / reference.0,
+                1.0 - w.height() / reference.1,
+            ),
+            _ => (0.0, 0.0, 0.0, 0.0),
+        };
+        let (p, q) = (0.5 * (sx + sy), 0.5 * (sy - sx));
+        let u = if p0 > 0.0 { p0 - p } else { 0.0 };
+        HistoryRow {
+            step,
+            time,
+            stage: stage.to_string(),
+            cycle,
+            eps_x: ex,
+            eps_y: ey,
+            gamma: ey - ex,
+            sigma_x: sx,
+            sigma_y: sy,
+            p,
+            q,
+            u,
+            r_u: if p0 > 0.0 { u / p0 } else { 0.0 },
+            e: measure::void_ratio(sim).unwrap_or(Real::NAN),
+            z: measure::coordination(sim).z,
+            ubf: measure::unbalanced_force_ratio(sim),
+            ke: sim.kinetic_energy(),
+            dt: sim.dt(),
+        }
+    }
+
+    /// The row as CSV.
+    pub fn csv(&self) -> String {
+        format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            self.step,
+            self.time,
+            self.stage,
+            self.cycle,
+            self.eps_x,
+            self.eps_y,
+            self.gamma,
+            self.sigma_x,
+            self.sigma_y,
+            self.p,
+            self.q,
+            self.u,
+            self.r_u,
+            self.e,
+            self.z,
+            self.ubf,
+            self.ke,
+            self.dt
+        )
+    }
+}

@@ -1,0 +1,11 @@
+//! Protocols: a run is a list of stages (pluviate, grow, relax, consolidate,
+//! compact, strain), each with enter, per-step and done logic, switching
+//! only between steps. [`Run`] advances them in chunks and records history.
+
+pub mod history;
+pub mod run;
+pub mod stage;
+
+pub use history::HistoryRow;
+pub use run::{Run, RunCheckpoint, RunError, Status};
+pub use stage::StageSpec;

@@ -1,0 +1,713 @@
+//! [`Run`]: a simulation and its list of stages, advanced in chunks of
+//! steps, recording history. It can be advanced step by step, increment by
+//! increment (consolidation by hand) or to the end, and checkpointed.
+
+use super::history::HistoryRow;
+use super::stage::StageSpec;
+use crate::error::{InputError, SimError};
+use crate::math::{Real, Vec2};
+use crate::measure;
+use crate::model::{Servo, WallDrive};
+use crate::prep::build::{convert, Orientation};
+use crate::scene::Scene;
+use crate::shapes::library::MaterialFile;
+use crate::sim::{Checkpoint, Simulation};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Steps between checks of a stage's end condition.
+const CHUNK: u64 = 100;
+
+/// Why a run stopped early.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The integration went unstable.
+    #[error("{0}")]
+    Sim(#[from] SimError),
+    /// A stage could not reach its end condition, or its scene is invalid.
+    #[error("{stage}: {message}")]
+    Stage {
+        /// The stage.
+        stage: String,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// What [`Run::advance`] left the run doing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// More to do.
+    Running,
+    /// Consolidation by hand: an increment is held at equilibrium; call
+    /// [`Run::next_increment`] to apply the next.
+    WaitingForIncrement,
+    /// Every stage is done.
+    Finished,
+}
+
+/// The result of one finished stage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StageResult {
+    /// Stage name.
+    pub stage: String,
+    /// Steps it took.
+    pub steps: u64,
+    /// Wall-clock seconds.
+    pub wall_s: f64,
+    /// Void ratio at its end.
+    pub e: Real,
+    /// Coordination number at its end.
+    pub z: Real,
+    /// Mean stress at its end (Pa).
+    pub p: Real,
+    /// Unload/reload cycles (compaction).
+    pub cycles: u32,
+    /// Grains at its end.
+    pub grains: usize,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+struct StageState {
+    started: bool,
+    steps: u64,
+    target: Real,
+    unloading: bool,
+    cycles: u32,
+    scale: Real,
+    level: u32,
+    level_steps: u64,
+    damping: Real,
+    wall_s: f64,
+}
+
+/// A running protocol.
+pub struct Run {
+    sim: Simulation,
+    stages: Vec<StageSpec>,
+    current: usize,
+    state: StageState,
+    history: Vec<HistoryRow>,
+    record_every: u64,
+    clock_steps: u64,
+    clock_time: Real,
+    p0: Real,
+    reference: (Real, Real),
+    results: Vec<StageResult>,
+    events: Vec<String>,
+    by_hand: bool,
+    paused: bool,
+    material: Option<MaterialFile>,
+    orientation: Orientation,
+    seed: u64,
+}
+
+/// Everything needed to resume a run (the material is reloaded by key).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RunCheckpoint {
+    sim: Checkpoint,
+    stages: Vec<StageSpec>,
+    current: usize,
+    state: StageState,
+    history: Vec<HistoryRow>,
+    record_every: u64,
+    clock_steps: u64,
+    clock_time: Real,
+    p0: Real,
+    reference: (Real, Real),
+    results: Vec<StageResult>,
+    events: Vec<String>,
+    by_hand: bool,
+    paused: bool,
+    orientation: Orientation,
+    seed: u64,
+}
+
+fn stage_err(stage: &StageSpec, message: impl Into<String>) -> RunError {
+    RunError::Stage {
+        stage: stage.name().to_string(),
+        message: message.into(),
+    }
+}
+
+impl Run {
+    /// A run of `stages` on `scene`. `material` is used by `convert` stages.
+    pub fn new(
+        scene: Scene,
+        stages: Vec<StageSpec>,
+        material: Option<MaterialFile>,
+        orientation: Orientation,
+        seed: u64,
+        record_every: u64,
+        by_hand: bool,
+    ) -> Result<Run, InputError> {
+        for (k, s) in stages.iter().enumerate() {
+            s.validate(&format!("stage {} ({})", k + 1, s.name()))?;
+        }
+        if record_every == 0 {
+            return Err(InputError::range(
+                "output.record_every",
+                0,
+                "must be >= 1 (steps)",
+            ));
+        }
+        let sim = Simulation::new(scene)?;
+        let reference = sim.walls().map_or((1.0, 1.0), |w| (w.width(), w.height()));
+        Ok(Run {
+            sim,
+            stages,
+            current: 0,
+            state: StageState::default(),
+            history: Vec::new(),
+            record_every,
+            clock_steps: 0,
+            clock_time: 0.0,
+            p0: 0.0,
+            reference,
+            results: Vec::new(),
+            events: Vec::new(),
+            by_hand,
+            paused: false,
+            material,
+            orientation,
+            seed,
+        })
+    }
+
+    /// The simulation.
+    pub fn sim(&self) -> &Simulation {
+        &self.sim
+    }
+    /// History rows so far.
+    pub fn history(&self) -> &[HistoryRow] {
+        &self.history
+    }
+    /// Results of the finished stages.
+    pub fn results(&self) -> &[StageResult] {
+        &self.results
+    }
+    /// Events (stage changes, increments, compaction cycles).
+    pub fn events(&self) -> &[String] {
+        &self.events
+    }
+    /// The stages.
+    pub fn stages(&self) -> &[StageSpec] {
+        &self.stages
+    }
+    /// Index of the current stage (`stages().len()` when finished).
+    pub fn current(&self) -> usize {
+        self.current
+    }
+    /// Steps since the start of the run.
+    pub fn total_steps(&self) -> u64 {
+        self.clock_steps + self.sim.step_count()
+    }
+    /// Simulated time since the start of the run (s).
+    pub fn total_time(&self) -> Real {
+        self.clock_time + self.sim.time()
+    }
+    /// The consolidation stress, once reached (Pa).
+    pub fn p0(&self) -> Real {
+        self.p0
+    }
+    /// The target of the current consolidation increment (Pa).
+    pub fn current_target(&self) -> Real {
+        self.state.target
+    }
+
+    /// A rough fraction of the current stage done, for progress bars.
+    pub fn stage_progress(&self) -> f64 {
+        let Some(stage) = self.stages.get(self.current) else {
+            return 1.0;
+        };
+        let p = match *stage {
+            StageSpec::Pluviate { max_steps, .. } | StageSpec::Relax { max_steps, .. } => {
+                self.state.steps as f64 / max_steps as f64
+            }
+            StageSpec::Grow {
+                steps, relax_steps, ..
+            } => {
+                (self.state.level as f64 + self.state.level_steps as f64 / relax_steps as f64)
+                    / steps as f64
+            }
+            StageSpec::Convert => 0.0,
+            StageSpec::Consolidate { p0, .. } => {
+                measure::wall_stresses(&self.sim).map_or(0.0, |s| s.iter().sum::<Real>() / 4.0 / p0)
+            }
+            StageSpec::Compact { max_cycles, .. } => {
+                self.state.cycles as f64 / (max_cycles as f64 + 1.0)
+            }
+            StageSpec::Strain { strain, .. } => {
+                let w = self
+                    .sim
+                    .walls()
+                    .map_or((1.0, 1.0), |w| (w.width(), w.height()));
+                (1.0 - w.0 / self.reference.0)
+                    .abs()
+                    .max((1.0 - w.1 / self.reference.1).abs())
+                    / strain
+            }
+        };
+        p.clamp(0.0, 1.0)
+    }
+
+    /// Applies the next consolidation increment after a pause by hand.
+    pub fn next_increment(&mut self) {
+        self.paused = false;
+    }
+
+    /// Advances up to `max_steps` steps (stopping early at a pause or the end).
+    pub fn advance(&mut self, max_steps: u64) -> Result<Status, RunError> {
+        let start = self.total_steps();
+        while self.total_steps() - start < max_steps {
+            if self.current >= self.stages.len() {
+                return Ok(Status::Finished);
+            }
+            if self.paused {
+                return Ok(Status::WaitingForIncrement);
+            }
+            let t0 = Instant::now();
+            let chunk = CHUNK.min(max_steps - (self.total_steps() - start)).max(1);
+            let done = self.step_stage(chunk);
+            self.state.wall_s += t0.elapsed().as_secs_f64();
+            if done? {
+                self.finish_stage();
+            }
+        }
+        Ok(if self.current >= self.stages.len() {
+            Status::Finished
+        } else if self.paused {
+            Status::WaitingForIncrement
+        } else {
+            Status::Running
+        })
+    }
+
+    /// Runs to the end (or a pause).
+    pub fn run_to_end(&mut self) -> Result<Status, RunError> {
+        loop {
+            match self.advance(u64::MAX / 4)? {
+                Status::Running => continue,
+                s => return Ok(s),
+            }
+        }
+    }
+
+    fn record(&mut self) {
+        let cycle = 0.0;
+        let name = self.stages.get(self.current).map_or("done", |s| s.name());
+        let row = HistoryRow::measure(
+            &self.sim,
+            self.total_steps(),
+            self.total_time(),
+            name,
+            cycle,
+            self.reference,
+            self.p0,
+        );
+        self.history.push(row);
+    }
+
+    fn run_steps(&mut self, n: u64) -> Result<(), RunError> {
+        let before = self.total_steps() / self.record_every;
+        self.sim.run(n)?;
+        self.state.steps += n;
+        if self.total_steps() / self.record_every > before {
+            self.record();
+        }
+        Ok(())
+    }
+
+    /// Replaces the simulation (grains removed or resized), keeping the clock.
+    fn replace(&mut self, scene: Scene) -> Result<(), RunError> {
+        let stage = self.stages[self.current].clone();
+        self.clock_steps += self.sim.step_count();
+        self.clock_time += self.sim.time();
+        self.sim = Simulation::new(scene).map_err(|e| stage_err(&stage, e.to_string()))?;
+        Ok(())
+    }
+
+    /// Grains and walls scaled by `factor` about each grain's centre, at rest.
+    fn rescaled(&self, factor: Real) -> Scene {
+        let mut scene = self.sim.scene_now();
+        for g in scene.grains.iter_mut() {
+            for d in g.disks.iter_mut() {
+                d.offset *= factor;
+                d.radius *= factor;
+            }
+            g.true_area = g.true_area.map(|a| a * factor * factor);
+            g.vel = Vec2::zeros();
+            g.omega = 0.0;
+        }
+        scene
+    }
+
+    fn set_servo(&mut self, target: Real, max_speed: Real) {
+        if let Some(w) = self.sim.walls_mut() {
+            w.drive = [WallDrive::Servo(Servo {
+                target,
+                gain: 0.5,
+                max_speed,
+            }); 4];
+        }
+    }
+
+    fn at_equilibrium(&self, target: Real, tolerance: Real, ubf: Real) -> bool {
+        let Some(s) = measure::wall_stresses(&self.sim) else {
+            return false;
+        };
+        let (sx, sy) = (0.5 * (s[0] + s[1]), 0.5 * (s[2] + s[3]));
+        (sx - target).abs() <= tolerance * target
+            && (sy - target).abs() <= tolerance * target
+            && measure::unbalanced_force_ratio(&self.sim) < ubf
+    }
+
+    fn settled(&self, ubf: Real) -> bool {
+        let c = measure::coordination(&self.sim);
+        c.z >= 1.0 && measure::unbalanced_force_ratio(&self.sim) < ubf
+    }
+
+    /// One chunk of the current stage; true when the stage is done.
+    fn step_stage(&mut self, chunk: u64) -> Result<bool, RunError> {
+        let stage = self.stages[self.current].clone();
+        if !self.state.started {
+            self.state.started = true;
+            self.reference = self
+                .sim
+                .walls()
+                .map_or((1.0, 1.0), |w| (w.width(), w.height()));
+            self.events.push(format!(
+                "step {}: stage {} ({}) begins",
+                self.total_steps(),
+                self.current + 1,
+                stage.name()
+            ));
+            self.enter(&stage)?;
+            self.record();
+        }
+        match stage {
+            StageSpec::Pluviate {
+                height,
+                ubf,
+                max_steps,
+                ..
+            } => {
+                self.run_steps(chunk)?;
+                if self.settled(ubf) {
+                    self.crop(height)?;
+                    return Ok(true);
+                }
+                if self.state.steps >= max_steps {
+                    return Err(stage_err(&stage, format!("grains did not settle in {max_steps} steps (unbalanced-force ratio {:.2e})", measure::unbalanced_force_ratio(&self.sim))));
+                }
+                Ok(false)
+            }
+            StageSpec::Grow {
+                from,
+                steps,
+                relax_steps,
+            } => {
+                self.run_steps(chunk)?;
+                self.state.level_steps += chunk;
+                if self.state.level_steps >= relax_steps {
+                    if self.state.level >= steps {
+                        return Ok(true);
+                    }
+                    self.state.level += 1;
+                    self.state.level_steps = 0;
+                    let next = from + (1.0 - from) * self.state.level as Real / steps as Real;
+                    let scene = self.rescaled(next / self.state.scale);
+                    self.state.scale = next;
+                    self.replace(scene)?;
+                }
+                Ok(false)
+            }
+            StageSpec::Convert => Ok(true),
+            StageSpec::Relax { ubf, max_steps } => {
+                self.run_steps(chunk)?;
+                Ok(measure::unbalanced_force_ratio(&self.sim) < ubf
+                    || self.state.steps >= max_steps)
+            }
+            StageSpec::Consolidate {
+                p0,
+                increment,
+                tolerance,
+                ubf,
+                max_speed,
+                max_steps,
+            } => {
+                self.run_steps(chunk)?;
+                if self.at_equilibrium(self.state.target, tolerance, ubf) {
+                    if self.state.target >= p0 {
+                        self.p0 = p0;
+                        return Ok(true);
+                    }
+                    self.events.push(format!(
+                        "step {}: increment to {:.0} Pa reached, e = {:.4}",
+                        self.total_steps(),
+                        self.state.target,
+                        measure::void_ratio(&self.sim).unwrap_or(Real::NAN)
+                    ));
+                    self.record();
+                    self.state.target = (self.state.target + increment).min(p0);
+                    self.set_servo(self.state.target, max_speed);
+                    if self.by_hand {
+                        self.paused = true;
+                    }
+                }
+                if self.state.steps >= max_steps {
+                    return Err(stage_err(
+                        &stage,
+                        self.not_reached(self.state.target, max_steps),
+                    ));
+                }
+                Ok(false)
+            }
+            StageSpec::Compact {
+                p0,
+                target_e,
+                unload,
+                max_cycles,
+                tolerance,
+                ubf,
+                max_speed,
+                max_steps,
+            } => {
+                self.run_steps(chunk)?;
+                if self.at_equilibrium(self.state.target, tolerance, ubf) {
+                    if self.state.unloading {
+                        self.state.unloading = false;
+                        self.state.target = p0;
+                        self.set_servo(p0, max_speed);
+                    } else {
+                        let e = measure::void_ratio(&self.sim).unwrap_or(Real::NAN);
+                        self.events.push(format!(
+                            "step {}: at {:.0} Pa after {} unload/reload cycles, e = {:.4}",
+                            self.total_steps(),
+                            p0,
+                            self.state.cycles,
+                            e
+                        ));
+                        self.record();
+                        if e <= target_e || self.state.cycles >= max_cycles {
+                            self.p0 = p0;
+                            return Ok(true);
+                        }
+                        self.state.cycles += 1;
+                        self.state.unloading = true;
+                        self.state.target = unload;
+                        self.set_servo(unload, max_speed);
+                    }
+                }
+                if self.state.steps >= max_steps {
+                    return Err(stage_err(
+                        &stage,
+                        self.not_reached(self.state.target, max_steps),
+                    ));
+                }
+                Ok(false)
+            }
+            StageSpec::Strain { strain, .. } => {
+                self.run_steps(chunk)?;
+                let w = self
+                    .sim
+                    .walls()
+                    .map_or((1.0, 1.0), |w| (w.width(), w.height()));
+                let ex = (1.0 - w.0 / self.reference.0).abs();
+                let ey = (1.0 - w.1 / self.reference.1).abs();
+                Ok(ex.max(ey) >= strain)
+            }
+        }
+    }
+
+    fn not_reached(&self, target: Real, max_steps: u64) -> String {
+        let s = measure::wall_stresses(&self.sim).unwrap_or([0.0; 4]);
+        format!(
+            "did not reach {target:.0} Pa at equilibrium in {max_steps} steps: wall stresses {:.0?} Pa, unbalanced-force ratio {:.2e}",
+            s,
+            measure::unbalanced_force_ratio(&self.sim)
+        )
+    }
+
+    fn enter(&mut self, stage: &StageSpec) -> Result<(), RunError> {
+        match *stage {
+            StageSpec::Pluviate { damping, .. } => {
+                let mut scene = self.sim.scene_now();
+                self.state.damping = scene.params.local_damping;
+                scene.params.local_damping = damping;
+                scene.params.gravity = Vec2::new(0.0, -9.81);
+                self.replace(scene)?;
+            }
+            StageSpec::Grow { from, .. } => {
+                self.state.scale = from;
+                let scene = self.rescaled(from);
+                self.replace(scene)?;
+            }
+            StageSpec::Convert => {
+                let mut scene = self.sim.scene_now();
+                let circles: Vec<(Vec2, Real)> = scene
+                    .grains
+                    .iter()
+                    .map(|g| {
+                        (
+                            g.pos,
+                            2.0 * (g
+                                .true_area
+                                .unwrap_or(std::f64::consts::PI * g.disks[0].radius.powi(2))
+                                / std::f64::consts::PI)
+                                .sqrt(),
+                        )
+                    })
+                    .collect();
+                scene.grains = convert(
+                    &circles,
+                    self.material.as_ref(),
+                    self.orientation,
+                    self.seed ^ self.current as u64,
+                );
+                self.replace(scene)?;
+            }
+            StageSpec::Relax { .. } => {
+                if let Some(w) = self.sim.walls_mut() {
+                    w.drive = [WallDrive::Fixed; 4];
+                }
+            }
+            StageSpec::Consolidate {
+                p0,
+                increment,
+                max_speed,
+                ..
+            } => {
+                self.state.target = if increment > 0.0 {
+                    increment.min(p0)
+                } else {
+                    p0
+                };
+                self.set_servo(self.state.target, max_speed);
+            }
+            StageSpec::Compact { p0, max_speed, .. } => {
+                self.state.target = p0;
+                self.set_servo(p0, max_speed);
+            }
+            StageSpec::Strain { rate_x, rate_y, .. } => {
+                if let Some(w) = self.sim.walls_mut() {
+                    let (vx, vy) = (0.5 * rate_x * w.width(), 0.5 * rate_y * w.height());
+                    w.drive = [
+                        WallDrive::Velocity(vx),
+                        WallDrive::Velocity(vx),
+                        WallDrive::Velocity(vy),
+                        WallDrive::Velocity(vy),
+                    ];
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Pluviation's end: drop grains above `height`, put the top wall on the
+    /// highest grain left, switch gravity off and damping back.
+    fn crop(&mut self, height: Real) -> Result<(), RunError> {
+        let mut scene = self.sim.scene_now();
+        let before = scene.grains.len();
+        scene.grains.retain(|g| g.pos.y <= height);
+        if scene.grains.is_empty() {
+            return Err(stage_err(
+                &self.stages[self.current],
+                "no grain settled below the sample height",
+            ));
+        }
+        let mut top: Real = 0.0;
+        for g in scene.grains.iter_mut() {
+            g.vel = Vec2::zeros();
+            g.omega = 0.0;
+            let (s, c) = g.theta.sin_cos();
+            for d in &g.disks {
+                top = top.max(g.pos.y + s * d.offset.x + c * d.offset.y + d.radius);
+            }
+        }
+        if let Some(w) = scene.walls.as_mut() {
+            w.pos[3] = top;
+            w.speed = [0.0; 4];
+        }
+        scene.params.gravity = Vec2::zeros();
+        scene.params.local_damping = self.state.damping;
+        self.events.push(format!(
+            "step {}: settled; kept {} of {} grains below {:.3} mm; top wall at {:.3} mm",
+            self.total_steps(),
+            scene.grains.len(),
+            before,
+            height * 1e3,
+            top * 1e3
+        ));
+        self.replace(scene)
+    }
+
+    fn finish_stage(&mut self) {
+        self.record();
+        let stage = &self.stages[self.current];
+        let s = measure::wall_stresses(&self.sim).unwrap_or([0.0; 4]);
+        self.results.push(StageResult {
+            stage: stage.name().to_string(),
+            steps: self.state.steps,
+            wall_s: self.state.wall_s,
+            e: measure::void_ratio(&self.sim).unwrap_or(Real::NAN),
+            z: measure::coordination(&self.sim).z,
+            p: s.iter().sum::<Real>() / 4.0,
+            cycles: self.state.cycles,
+            grains: self.sim.grains().len(),
+        });
+        self.events.push(format!(
+            "step {}: stage {} ({}) done",
+            self.total_steps(),
+            self.current + 1,
+            stage.name()
+        ));
+        self.current += 1;
+        self.state = StageState::default();
+    }
+
+    /// A checkpoint of the whole run.
+    pub fn checkpoint(&self) -> RunCheckpoint {
+        RunCheckpoint {
+            sim: self.sim.checkpoint(),
+            stages: self.stages.clone(),
+            current: self.current,
+            state: self.state.clone(),
+            history: self.history.clone(),
+            record_every: self.record_every,
+            clock_steps: self.clock_steps,
+            clock_time: self.clock_time,
+            p0: self.p0,
+            reference: self.reference,
+            results: self.results.clone(),
+            events: self.events.clone(),
+            by_hand: self.by_hand,
+            paused: self.paused,
+            orientation: self.orientation,
+            seed: self.seed,
+        }
+    }
+
+    /// Resumes a checkpoint; `material` as given to [`Run::new`].
+    pub fn restore(c: RunCheckpoint, material: Option<MaterialFile>) -> Result<Run, InputError> {
+        Ok(Run {
+            sim: Simulation::restore(c.sim)?,
+            stages: c.stages,
+            current: c.current,
+            state: c.state,
+            history: c.history,
+            record_every: c.record_every,
+            clock_steps: c.clock_steps,
+            clock_time: c.clock_time,
+            p0: c.p0,
+            reference: c.reference,
+            results: c.results,
+            events: c.events,
+            by_hand: c.by_hand,
+            paused: c.paused,
+            material,
+            orientation: c.orientation,
+            seed: c.seed,
+        })
+    }
+}

@@ -1,0 +1,136 @@
+//! Contract: sample preparation (SPEC §2, §4, §5).
+//! * Grain sizes: area-weighted D50 = 0.4 mm ± 2 %, Cu = 1.5 ± 3 %, all in
+//!   [0.2, 0.5] mm, for a paper-sized sample.
+//! * Shape conversion keeps every grain's area (so the size distribution),
+//!   and the overlaps it creates in a dense box of Ottawa Angular grains relax
+//!   with bounded kinetic energy and no instability.
+//! * Gravity only where a stage needs it: off after pluviation.
+
+use grainlab::prep::build::{self, Orientation};
+use grainlab::prep::psd::{area_quantile, SizeDistribution};
+use grainlab::protocol::{Run, StageSpec};
+use grainlab::shapes::library;
+use grainlab::{Params, Scene};
+use std::f64::consts::PI;
+use std::path::Path;
+
+fn lib() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/shape_library"))
+}
+
+#[test]
+fn size_distribution_of_a_paper_sample() {
+    let psd = SizeDistribution::default();
+    for seed in 1..=3 {
+        let n = psd.count_for_area(5e-3 * 5e-3 / 1.3);
+        let d = psd.sample(n, seed);
+        let (d10, d50, d60) = (
+            area_quantile(&d, 0.1),
+            area_quantile(&d, 0.5),
+            area_quantile(&d, 0.6),
+        );
+        println!(
+            "seed {seed}: {n} grains, D50 {:.4} mm, Cu {:.4}",
+            d50 * 1e3,
+            d60 / d10
+        );
+        assert!((d50 / 4e-4 - 1.0).abs() <= 0.02);
+        assert!((d60 / d10 / 1.5 - 1.0).abs() <= 0.03);
+        assert!(d.iter().all(|&x| (2e-4..=5e-4).contains(&x)));
+    }
+}
+
+#[test]
+fn conversion_keeps_areas_and_its_overlaps_relax() {
+    let m = library::load(lib(), "ottawa_angular").unwrap();
+    let psd = SizeDistribution::default();
+    // Circles at e = 0.3 in a 3 mm box, full size (they overlap nothing).
+    let (circles, walls) = build::box_of_circles(&psd, 3e-3, 3e-3, 0.3, 1.0 / 1.5, 4);
+    let full: Vec<_> = circles.iter().map(|&(p, d)| (p, d * 1.5)).collect();
+    let grains = build::convert(&full, Some(&m), Orientation::Random, 4);
+    for (g, (_, d)) in grains.iter().zip(&full) {
+        let want = PI * d * d / 4.0;
+        assert!(
+            (g.true_area.unwrap() - want).abs() < 1e-12 * want,
+            "conversion keeps the area"
+        );
+        let union = grainlab::model::clump::union_moments(&g.disks).area;
+        assert!(
+            (union / want - 1.0).abs() < 0.03,
+            "the clump covers its area: {}",
+            union / want
+        );
+    }
+    // The run starts from the circles: grown to e = 0.3, converted, relaxed.
+    let circles_only = build::convert(&full, None, Orientation::Random, 4);
+    let scene = Scene {
+        params: Params::default(),
+        grains: circles_only,
+        walls: Some(walls),
+    };
+    let stages = vec![
+        StageSpec::Grow {
+            from: 1.0 / 1.5,
+            steps: 6,
+            relax_steps: 3000,
+        },
+        StageSpec::Convert,
+        StageSpec::Grow {
+            from: 0.6,
+            steps: 8,
+            relax_steps: 3000,
+        },
+        StageSpec::Relax {
+            ubf: 1e-3,
+            max_steps: 100_000,
+        },
+    ];
+    let mut run = Run::new(scene, stages, Some(m), Orientation::Random, 4, 200, false).unwrap();
+    // Bounded energy: the engine's energy balance (kinetic + elastic never
+    // above twice the stored energy plus external work) held at every check,
+    // or the run would have stopped with RunawayEnergy.
+    run.run_to_end().expect("relaxes without instability");
+    let ke_max = run.history().iter().map(|r| r.ke).fold(0.0, f64::max);
+    let ke_end = run.sim().kinetic_energy();
+    println!(
+        "largest kinetic energy {ke_max:.3e} J, at the end {ke_end:.3e} J; final e {:.4}",
+        grainlab::measure::void_ratio(run.sim()).unwrap()
+    );
+    assert!(ke_end < 1e-3 * ke_max, "the grains come to rest");
+    assert!(
+        grainlab::measure::unbalanced_force_ratio(run.sim()) < 1e-2,
+        "relaxed towards equilibrium"
+    );
+}
+
+#[test]
+fn pluviation_switches_gravity_off_afterwards() {
+    let m = library::load(lib(), "glass_beads").unwrap();
+    let psd = SizeDistribution::default();
+    let (circles, walls) = build::cloud(&psd, Some(&m), 2.5e-3, 2.5e-3, 2);
+    let grains = build::convert(&circles, Some(&m), Orientation::Random, 2);
+    let scene = Scene {
+        params: Params::default(),
+        grains,
+        walls: Some(walls),
+    };
+    assert_eq!(
+        scene.params.gravity,
+        grainlab::Vec2::zeros(),
+        "no gravity unless a stage asks"
+    );
+    let stages = vec![StageSpec::Pluviate {
+        height: 2.5e-3,
+        damping: 0.3,
+        ubf: 1e-2,
+        max_steps: 2_000_000,
+    }];
+    let mut run = Run::new(scene, stages, Some(m), Orientation::Random, 2, 1000, false).unwrap();
+    run.run_to_end().unwrap();
+    assert_eq!(run.sim().params().gravity, grainlab::Vec2::zeros());
+    let top = run.sim().walls().unwrap().pos[3];
+    assert!(
+        top > 2.3e-3 && top < 3.0e-3,
+        "top wall placed on the cropped sample: {top}"
+    );
+}

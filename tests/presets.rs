@@ -1,0 +1,105 @@
+//! Contract: presets. Every shipped preset parses and validates; a bad one
+//! — unknown key, wrong type, value out of range, NaN, missing material —
+//! gets one message naming the file, the line, the field and the allowed
+//! range, and exit code 2.
+
+use grainlab::io::preset::Preset;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn presets() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("presets")
+}
+
+#[test]
+fn shipped_presets_are_valid() {
+    let mut n = 0;
+    for e in std::fs::read_dir(presets()).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let preset = Preset::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("shape_library");
+            preset
+                .build(&lib, &presets())
+                .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            n += 1;
+        }
+    }
+    assert!(
+        n >= 9,
+        "pluviation and compaction for four materials and the teaching preset"
+    );
+}
+
+#[test]
+fn bad_presets_name_file_line_field_and_range() {
+    let dir = std::env::temp_dir().join(format!("grainlab-presets-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = std::fs::read_to_string(presets().join("ottawa_rounded_pluviation.toml")).unwrap();
+    let cases = [
+        (
+            "unknown_key",
+            base.replace("cu = 1.5", "cu = 1.5\ncolour = 3"),
+            "unknown field `colour`",
+            Some(12),
+        ),
+        (
+            "wrong_type",
+            base.replace("mu = 0.25", "mu = \"high\""),
+            "invalid type",
+            Some(18),
+        ),
+        (
+            "out_of_range",
+            base.replace("p0 = 40e3", "p0 = -40e3"),
+            "consolidation.p0 = -40000: must be finite and > 0 (Pa)",
+            Some(29),
+        ),
+        (
+            "nan",
+            base.replace("kn = 1e8", "kn = nan"),
+            "engine.kn = NaN: must be finite and > 0",
+            Some(16),
+        ),
+        (
+            "material",
+            base.replace("material = \"ottawa_rounded\"", "material = \"granite\""),
+            "sample.material = granite: unknown",
+            Some(7),
+        ),
+        (
+            "negative_width",
+            base.replace("width = 5e-3 ", "width = -5e-3 "),
+            "sample.width = -0.005: must be finite and > 0 (m)",
+            Some(8),
+        ),
+    ];
+    for (name, text, want, line) in cases {
+        let p = dir.join(format!("{name}.toml"));
+        std::fs::write(&p, &text).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_grainlab"))
+            .args([
+                "run",
+                p.to_str().unwrap(),
+                "--out",
+                dir.join(name).to_str().unwrap(),
+                "--quiet",
+            ])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(want), "{name}: `{err}` should say `{want}`");
+        assert!(
+            err.contains(&format!("{name}.toml")),
+            "{name}: names the file: {err}"
+        );
+        if let Some(l) = line {
+            assert!(
+                err.contains(&format!("{name}.toml:{l}")),
+                "{name}: names line {l}: {err}"
+            );
+        }
+        assert_eq!(err.trim().lines().count(), 1, "{name}: one message: {err}");
+    }
+}
