@@ -71,6 +71,9 @@ pub struct StageResult {
 struct StageState {
     started: bool,
     steps: u64,
+    /// Steps done in the current chunk: end conditions are checked only at
+    /// whole chunks from the stage's start, however `advance` is called.
+    chunk_done: u64,
     target: Real,
     unloading: bool,
     cycles: u32,
@@ -267,8 +270,10 @@ impl Run {
                 return Ok(Status::WaitingForIncrement);
             }
             let t0 = Instant::now();
-            let chunk = CHUNK.min(max_steps - (self.total_steps() - start)).max(1);
-            let done = self.step_stage(chunk);
+            let n = (CHUNK - self.state.chunk_done)
+                .min(max_steps - (self.total_steps() - start))
+                .max(1);
+            let done = self.step_stage(n);
             self.state.wall_s += t0.elapsed().as_secs_f64();
             if done? {
                 self.finish_stage();
@@ -367,8 +372,9 @@ impl Run {
         c.z >= 1.0 && measure::unbalanced_force_ratio(&self.sim) < ubf
     }
 
-    /// One chunk of the current stage; true when the stage is done.
-    fn step_stage(&mut self, chunk: u64) -> Result<bool, RunError> {
+    /// `n` steps of the current stage (at most to the end of its chunk);
+    /// true when the stage is done.
+    fn step_stage(&mut self, n: u64) -> Result<bool, RunError> {
         let stage = self.stages[self.current].clone();
         if !self.state.started {
             self.state.started = true;
@@ -385,6 +391,16 @@ impl Run {
             self.enter(&stage)?;
             self.record();
         }
+        if stage == StageSpec::Convert {
+            return Ok(true);
+        }
+        self.run_steps(n)?;
+        self.state.chunk_done += n;
+        if self.state.chunk_done < CHUNK {
+            return Ok(false);
+        }
+        self.state.chunk_done = 0;
+        let chunk = CHUNK;
         match stage {
             StageSpec::Pluviate {
                 height,
@@ -392,7 +408,6 @@ impl Run {
                 max_steps,
                 ..
             } => {
-                self.run_steps(chunk)?;
                 if self.settled(ubf) {
                     self.crop(height)?;
                     return Ok(true);
@@ -407,7 +422,6 @@ impl Run {
                 steps,
                 relax_steps,
             } => {
-                self.run_steps(chunk)?;
                 self.state.level_steps += chunk;
                 if self.state.level_steps >= relax_steps {
                     if self.state.level >= steps {
@@ -423,11 +437,9 @@ impl Run {
                 Ok(false)
             }
             StageSpec::Convert => Ok(true),
-            StageSpec::Relax { ubf, max_steps } => {
-                self.run_steps(chunk)?;
-                Ok(measure::unbalanced_force_ratio(&self.sim) < ubf
-                    || self.state.steps >= max_steps)
-            }
+            StageSpec::Relax { ubf, max_steps } => Ok(measure::unbalanced_force_ratio(&self.sim)
+                < ubf
+                || self.state.steps >= max_steps),
             StageSpec::Consolidate {
                 p0,
                 increment,
@@ -436,7 +448,6 @@ impl Run {
                 max_speed,
                 max_steps,
             } => {
-                self.run_steps(chunk)?;
                 if self.at_equilibrium(self.state.target, tolerance, ubf) {
                     if self.state.target >= p0 {
                         self.p0 = p0;
@@ -473,7 +484,6 @@ impl Run {
                 max_speed,
                 max_steps,
             } => {
-                self.run_steps(chunk)?;
                 if self.at_equilibrium(self.state.target, tolerance, ubf) {
                     if self.state.unloading {
                         self.state.unloading = false;
@@ -508,7 +518,6 @@ impl Run {
                 Ok(false)
             }
             StageSpec::Strain { strain, .. } => {
-                self.run_steps(chunk)?;
                 let w = self
                     .sim
                     .walls()

@@ -1,0 +1,173 @@
+//! Contract: headless runs and checkpoints.
+//! * `grainlab run PRESET --out DIR` writes history.csv (SPEC §7 columns),
+//!   summary.json, the final state (resumable, plus a packing CSV and box)
+//!   and an SVG with force chains; consolidation ends with both wall
+//!   stresses within 1 % of p0.
+//! * A run stopped at any step and resumed from its checkpoint ends
+//!   bit-identical to the uninterrupted run, in the library and through
+//!   `grainlab resume`.
+
+use grainlab::io::preset::Preset;
+use grainlab::protocol::{Run, RunCheckpoint};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const PRESET: &str = r#"
+name = "test: small glass-bead pluviation"
+seed = 3
+
+[sample]
+material = "glass_beads"
+width = 2.5e-3
+height = 2.5e-3
+
+[preparation]
+method = "pluviation"
+
+[consolidation]
+p0 = 20e3
+
+[output]
+record_every = 500
+vtk = true
+"#;
+
+fn setup(tag: &str) -> (PathBuf, PathBuf) {
+    let d = std::env::temp_dir().join(format!("grainlab-run-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let p = d.join("preset.toml");
+    std::fs::write(&p, PRESET).unwrap();
+    (d, p)
+}
+
+fn lib() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/shape_library"))
+}
+
+/// The JSON of a checkpoint without its wall-clock times (which differ
+/// between any two runs).
+fn physics(text: &str) -> serde_json::Value {
+    fn strip(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                m.remove("wall_s");
+                m.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+    strip(&mut v);
+    v
+}
+
+fn build() -> Run {
+    let p = Preset::parse(PRESET, Path::new("preset.toml")).unwrap();
+    p.build(lib(), Path::new(".")).unwrap()
+}
+
+#[test]
+fn resumed_run_ends_bit_identical() {
+    let mut whole = build();
+    whole.run_to_end().unwrap();
+    let want = serde_json::to_string(&whole.checkpoint()).unwrap();
+
+    // Stop at an awkward step, save, reload from text, finish.
+    let mut part = build();
+    part.advance(50_037).unwrap();
+    let text = serde_json::to_string(&part.checkpoint()).unwrap();
+    drop(part);
+    let c: RunCheckpoint = serde_json::from_str(&text).unwrap();
+    let p = Preset::parse(PRESET, Path::new("preset.toml")).unwrap();
+    let mut resumed = Run::restore(c, p.material(lib()).unwrap()).unwrap();
+    resumed.run_to_end().unwrap();
+    let got = serde_json::to_string(&resumed.checkpoint()).unwrap();
+    assert!(
+        physics(&got) == physics(&want),
+        "resumed state differs from the uninterrupted run"
+    );
+    assert_eq!(resumed.history(), whole.history());
+    println!(
+        "{} steps, {} history rows, identical",
+        whole.total_steps(),
+        whole.history().len()
+    );
+}
+
+#[test]
+fn run_writes_its_outputs_and_resume_reproduces_them() {
+    let (d, p) = setup("cli");
+    let out = d.join("out");
+    let exe = env!("CARGO_BIN_EXE_grainlab");
+    let r = Command::new(exe)
+        .args([
+            "run",
+            p.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--checkpoint-every",
+            "20000",
+        ])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    for f in [
+        "history.csv",
+        "summary.json",
+        "final_state.json",
+        "final_packing.csv",
+        "final_packing.box",
+        "sample.svg",
+        "final.vtk",
+        "preset.toml",
+        "checkpoint.json",
+    ] {
+        assert!(out.join(f).exists(), "missing {f}");
+    }
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    assert_eq!(
+        history.lines().next().unwrap(),
+        grainlab::protocol::history::HEADER
+    );
+    assert!(history.lines().count() > 10);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "finished");
+    for w in ["left", "right", "bottom", "top"] {
+        let sigma = s["wall_stresses"][w].as_f64().unwrap();
+        assert!((sigma - 20e3).abs() < 0.01 * 20e3, "{w} wall at {sigma} Pa");
+    }
+    let e = s["e"].as_f64().unwrap();
+    assert!(e > 0.1 && e < 0.5, "void ratio {e}");
+    assert!(
+        std::fs::read_to_string(out.join("sample.svg"))
+            .unwrap()
+            .contains("<polyline"),
+        "force chains drawn"
+    );
+
+    // Resume from the last checkpoint: the same end, bit for bit.
+    let first_state = std::fs::read_to_string(out.join("final_state.json")).unwrap();
+    let first_packing = std::fs::read_to_string(out.join("final_packing.csv")).unwrap();
+    let r = Command::new(exe)
+        .args(["resume", out.to_str().unwrap(), "--quiet"])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let again = std::fs::read_to_string(out.join("final_state.json")).unwrap();
+    assert!(
+        physics(&again) == physics(&first_state),
+        "resume reproduces the final state"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("final_packing.csv")).unwrap(),
+        first_packing
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("history.csv")).unwrap(),
+        history
+    );
+}
