@@ -288,6 +288,23 @@ impl Run {
         })
     }
 
+    /// Runs until the current stage is done (one equilibrium, by hand), or
+    /// a pause.
+    pub fn advance_stage(&mut self) -> Result<Status, RunError> {
+        let stage = self.current;
+        while self.current == stage {
+            match self.advance(CHUNK)? {
+                Status::Running => {}
+                s => return Ok(s),
+            }
+        }
+        Ok(if self.current >= self.stages.len() {
+            Status::Finished
+        } else {
+            Status::Running
+        })
+    }
+
     /// Runs to the end (or a pause).
     pub fn run_to_end(&mut self) -> Result<Status, RunError> {
         loop {

@@ -1,0 +1,126 @@
+//! Contract: stages one at a time through the library API, and failures.
+//! * Consolidation by hand pauses at every increment, each held at
+//!   equilibrium, and goes on when asked; a stage can be run alone.
+//! * A strain-controlled stage moves the walls at the set rates and records
+//!   the strains it imposes.
+//! * A run that goes unstable exits with code 1 and keeps what it wrote.
+
+use grainlab::io::preset::Preset;
+use grainlab::protocol::Status;
+use std::path::Path;
+
+fn lib() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/shape_library"))
+}
+
+const BY_HAND: &str = r#"
+name = "by hand"
+seed = 2
+[sample]
+material = "glass_beads"
+width = 2.5e-3
+height = 2.5e-3
+[preparation]
+method = "pluviation"
+[consolidation]
+p0 = 30e3
+increment = 10e3
+by_hand = true
+[[stage]]
+kind = "strain"
+rate_x = -1.0
+rate_y = 1.0
+strain = 0.002
+[output]
+record_every = 200
+"#;
+
+#[test]
+fn consolidation_by_hand_then_strain_control() {
+    let p = Preset::parse(BY_HAND, Path::new("by_hand.toml")).unwrap();
+    let mut run = p.build(lib(), Path::new(".")).unwrap();
+    assert_eq!(
+        run.advance_stage().unwrap(),
+        Status::Running,
+        "pluviation alone"
+    );
+    assert_eq!(run.current(), 1);
+    let mut pauses = Vec::new();
+    loop {
+        match run.run_to_end().unwrap() {
+            Status::WaitingForIncrement => {
+                let s = grainlab::measure::wall_stresses(run.sim()).unwrap();
+                pauses.push(s.iter().sum::<f64>() / 4.0);
+                run.next_increment();
+            }
+            Status::Finished => break,
+            Status::Running => unreachable!(),
+        }
+    }
+    println!("paused at {pauses:.0?} Pa");
+    assert_eq!(pauses.len(), 2, "paused at 10 and 20 kPa");
+    for (k, p) in pauses.iter().enumerate() {
+        let want = 10e3 * (k + 1) as f64;
+        assert!(
+            (p - want).abs() < 0.015 * want,
+            "increment {k} held at {p} Pa"
+        );
+    }
+    // The strain stage: vertical compression, horizontal extension.
+    let rows: Vec<_> = run
+        .history()
+        .iter()
+        .filter(|r| r.stage == "strain")
+        .collect();
+    let last = rows.last().unwrap();
+    assert!(
+        last.eps_y >= 0.002 - 1e-4 && last.eps_x < 0.0,
+        "strains {} {}",
+        last.eps_x,
+        last.eps_y
+    );
+    assert!(
+        (last.eps_x + last.eps_y).abs() < 2e-4,
+        "equal and opposite rates: {} {}",
+        last.eps_x,
+        last.eps_y
+    );
+    assert!(rows.len() > 3, "the strain stage records history");
+}
+
+#[test]
+fn an_unstable_run_exits_one_and_keeps_its_outputs() {
+    let d = std::env::temp_dir().join(format!("grainlab-fail-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let preset = BY_HAND.replace("[preparation]", "[engine]\ndt_factor = 2.0\n[preparation]");
+    std::fs::write(d.join("p.toml"), preset).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_grainlab"))
+        .args([
+            "run",
+            d.join("p.toml").to_str().unwrap(),
+            "--out",
+            d.join("out").to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("unstable at step") && err.contains("outputs so far"),
+        "{err}"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("out/summary.json")).unwrap())
+            .unwrap();
+    assert!(
+        s["status"]
+            .as_str()
+            .unwrap()
+            .starts_with("failed: unstable"),
+        "{}",
+        s["status"]
+    );
+    assert!(d.join("out/history.csv").exists());
+}
