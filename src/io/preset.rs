@@ -44,6 +44,9 @@ pub struct Preset {
     /// Outputs.
     #[serde(default)]
     pub output: OutputSpec,
+    /// The file and text it was read from, to locate errors.
+    #[serde(skip)]
+    source: Option<(PathBuf, String)>,
 }
 
 fn one() -> u64 {
@@ -303,10 +306,21 @@ impl Preset {
     pub fn parse(text: &str, path: &Path) -> Result<Preset, InputError> {
         let preset: Preset = toml::from_str(text).map_err(|e| InputError::File {
             path: path.to_path_buf(),
-            line: e.span().map(|s| text[..s.start].lines().count().max(1)),
+            line: e.span().map(|s| text[..s.start].matches('\n').count() + 1),
             message: e.message().to_string(),
         })?;
-        preset.validate().map_err(|e| match e {
+        let mut preset = preset;
+        preset.source = Some((path.to_path_buf(), text.to_string()));
+        preset.validate().map_err(|e| preset.locate(e))?;
+        Ok(preset)
+    }
+
+    /// An error with the preset's file and the line of its field.
+    fn locate(&self, e: InputError) -> InputError {
+        let Some((path, text)) = &self.source else {
+            return e;
+        };
+        match e {
             InputError::OutOfRange {
                 field,
                 value,
@@ -314,18 +328,18 @@ impl Preset {
             } => {
                 let (table, key) = field.rsplit_once('.').unwrap_or(("", &field));
                 InputError::File {
-                    path: path.to_path_buf(),
+                    path: path.clone(),
                     line: line_of(text, table, key),
                     message: format!("{field} = {value}: {allowed}"),
                 }
             }
+            InputError::File { .. } => e,
             other => InputError::File {
-                path: path.to_path_buf(),
+                path: path.clone(),
                 line: None,
                 message: other.to_string(),
             },
-        })?;
-        Ok(preset)
+        }
     }
 
     fn psd(&self) -> SizeDistribution {
@@ -481,6 +495,11 @@ impl Preset {
     /// Builds the run: initial scene and stages. `preset_dir` resolves a
     /// packing file.
     pub fn build(&self, library_dir: &Path, preset_dir: &Path) -> Result<Run, InputError> {
+        self.build_unlocated(library_dir, preset_dir)
+            .map_err(|e| self.locate(e))
+    }
+
+    fn build_unlocated(&self, library_dir: &Path, preset_dir: &Path) -> Result<Run, InputError> {
         let material = self.material(library_dir)?;
         let params = self.engine.params();
         let c = &self.consolidation;

@@ -327,7 +327,7 @@ impl MaterialFile {
     pub fn parse(text: &str, path: &Path) -> Result<MaterialFile, InputError> {
         let file: MaterialFile = toml::from_str(text).map_err(|e| InputError::File {
             path: path.to_path_buf(),
-            line: e.span().map(|s| text[..s.start].lines().count().max(1)),
+            line: e.span().map(|s| text[..s.start].matches('\n').count() + 1),
             message: e.message().to_string(),
         })?;
         for g in &file.grains {
