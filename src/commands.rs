@@ -482,6 +482,34 @@ fn drive(
     if preset.output.vtk {
         io("final.vtk", &output::vtk(run.sim()))?;
     }
+    if let Some(grainlab::protocol::StageSpec::Cyclic {
+        ru_limit,
+        strain_limit,
+        ..
+    }) = run
+        .stages()
+        .iter()
+        .find(|s| matches!(s, grainlab::protocol::StageSpec::Cyclic { .. }))
+    {
+        use grainlab::io::figures;
+        io(
+            "stress_path.svg",
+            &figures::stress_path(
+                run.history(),
+                &format!("{} — effective stress path", preset.name),
+                run.p0(),
+            ),
+        )?;
+        io(
+            "ru_gamma.svg",
+            &figures::ru_gamma(
+                run.history(),
+                &format!("{} — R_u and shear strain", preset.name),
+                *ru_limit,
+                *strain_limit,
+            ),
+        )?;
+    }
     match result {
         Ok(()) => {
             if !quiet {

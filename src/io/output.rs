@@ -177,6 +177,7 @@ pub fn summary(
         "z": crate::measure::coordination(sim).z,
         "wall_stresses": WallSide::ALL.iter().zip(stresses).map(|(w, s)| (w.name(), s)).collect::<std::collections::BTreeMap<_, _>>(),
         "stages": run.results(),
+        "liquefaction": run.liquefaction(),
         "events": run.events(),
     })
 }

@@ -45,10 +45,12 @@ pub struct HistoryRow {
     pub ke: Real,
     /// Time step (s).
     pub dt: Real,
+    /// Cyclic stress ratio in force (0 outside cyclic shear).
+    pub csr: Real,
 }
 
 /// The CSV header, SPEC §7 order.
-pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt";
+pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt,CSR";
 
 impl HistoryRow {
     /// Measures a row. `reference` is the box `(width, height)` strains are
@@ -92,13 +94,14 @@ impl HistoryRow {
             ubf: measure::unbalanced_force_ratio(sim),
             ke: sim.kinetic_energy(),
             dt: sim.dt(),
+            csr: 0.0,
         }
     }
 
     /// The row as CSV.
     pub fn csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.step,
             self.time,
             self.stage,
@@ -116,7 +119,8 @@ impl HistoryRow {
             self.z,
             self.ubf,
             self.ke,
-            self.dt
+            self.dt,
+            self.csr
         )
     }
 }

@@ -1,5 +1,5 @@
 //! Protocols: a run is a list of stages (pluviate, grow, relax, consolidate,
-//! compact, strain), each with enter, per-step and done logic, switching
+//! compact, strain, cyclic), each with enter, per-step and done logic, switching
 //! only between steps. [`Run`] advances them in chunks and records history.
 
 pub mod history;
@@ -7,5 +7,5 @@ pub mod run;
 pub mod stage;
 
 pub use history::HistoryRow;
-pub use run::{Run, RunCheckpoint, RunError, Status};
+pub use run::{Liquefaction, Run, RunCheckpoint, RunError, StageResult, Status};
 pub use stage::StageSpec;

@@ -67,8 +67,40 @@ pub struct StageResult {
     pub grains: usize,
 }
 
+/// How a cyclic test ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Liquefaction {
+    /// Cyclic stress ratio at the end.
+    pub csr: Real,
+    /// Consolidation stress p0' (Pa).
+    pub p0: Real,
+    /// Void ratio when cycling began.
+    pub e0: Real,
+    /// Load cycles run, in halves.
+    pub cycles: Real,
+    /// Which criterion fired: `R_u`, `strain`, or `none` (no liquefaction
+    /// within the cycle limit).
+    pub criterion: String,
+    /// Largest inertial number reached.
+    pub inertial_max: Real,
+}
+
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 struct StageState {
+    /// Cyclic: +1 compressing vertically, −1 horizontally.
+    direction: Real,
+    /// Cyclic: reversals so far (half cycles).
+    reversals: u32,
+    /// Cyclic: the CSR in force.
+    csr: Real,
+    /// Cyclic: area kept constant (m²).
+    area0: Real,
+    /// Cyclic: area-weighted D50 of the sample (m).
+    d50: Real,
+    /// Cyclic: void ratio at the start.
+    e0: Real,
+    /// Cyclic: largest inertial number.
+    inertial_max: Real,
     started: bool,
     steps: u64,
     /// Steps done in the current chunk: end conditions are checked only at
@@ -103,6 +135,8 @@ pub struct Run {
     material: Option<MaterialFile>,
     orientation: Orientation,
     seed: u64,
+    pending_csr: Option<Real>,
+    liquefaction: Option<Liquefaction>,
 }
 
 /// Everything needed to resume a run (the material is reloaded by key).
@@ -124,6 +158,8 @@ pub struct RunCheckpoint {
     paused: bool,
     orientation: Orientation,
     seed: u64,
+    pending_csr: Option<Real>,
+    liquefaction: Option<Liquefaction>,
 }
 
 fn stage_err(stage: &StageSpec, message: impl Into<String>) -> RunError {
@@ -174,7 +210,34 @@ impl Run {
             material,
             orientation,
             seed,
+            pending_csr: None,
+            liquefaction: None,
         })
+    }
+
+    /// How the cyclic test ended, once it has.
+    pub fn liquefaction(&self) -> Option<&Liquefaction> {
+        self.liquefaction.as_ref()
+    }
+
+    /// Changes the cyclic stress ratio; it takes effect at the next reversal.
+    pub fn set_csr(&mut self, csr: Real) {
+        self.pending_csr = Some(csr);
+    }
+
+    /// A CSR change waiting for the next reversal.
+    pub fn pending_csr(&self) -> Option<Real> {
+        self.pending_csr
+    }
+
+    /// The CSR in force, while cycling.
+    pub fn csr(&self) -> Real {
+        self.state.csr
+    }
+
+    /// Load cycles so far in the current cyclic stage, in halves.
+    pub fn cycles(&self) -> Real {
+        self.state.reversals as Real / 2.0
     }
 
     /// The simulation.
@@ -234,6 +297,7 @@ impl Run {
                     / steps as f64
             }
             StageSpec::Convert => 0.0,
+            StageSpec::Cyclic { max_cycles, .. } => self.cycles() / max_cycles,
             StageSpec::Consolidate { p0, .. } => {
                 measure::wall_stresses(&self.sim).map_or(0.0, |s| s.iter().sum::<Real>() / 4.0 / p0)
             }
@@ -316,9 +380,9 @@ impl Run {
     }
 
     fn record(&mut self) {
-        let cycle = 0.0;
+        let cycle = self.state.reversals as Real / 2.0;
         let name = self.stages.get(self.current).map_or("done", |s| s.name());
-        let row = HistoryRow::measure(
+        let mut row = HistoryRow::measure(
             &self.sim,
             self.total_steps(),
             self.total_time(),
@@ -327,6 +391,7 @@ impl Run {
             self.reference,
             self.p0,
         );
+        row.csr = self.state.csr;
         self.history.push(row);
     }
 
@@ -411,6 +476,14 @@ impl Run {
         if stage == StageSpec::Convert {
             return Ok(true);
         }
+        if let StageSpec::Cyclic { .. } = stage {
+            for _ in 0..n {
+                if self.cyclic_step(&stage)? {
+                    return Ok(true);
+                }
+            }
+            return Ok(false);
+        }
         self.run_steps(n)?;
         self.state.chunk_done += n;
         if self.state.chunk_done < CHUNK {
@@ -453,7 +526,7 @@ impl Run {
                 }
                 Ok(false)
             }
-            StageSpec::Convert => Ok(true),
+            StageSpec::Convert | StageSpec::Cyclic { .. } => Ok(true),
             StageSpec::Relax { ubf, max_steps } => Ok(measure::unbalanced_force_ratio(&self.sim)
                 < ubf
                 || self.state.steps >= max_steps),
@@ -546,6 +619,125 @@ impl Run {
         }
     }
 
+    /// One step of undrained cyclic shear; true when the test ends.
+    fn cyclic_step(&mut self, stage: &StageSpec) -> Result<bool, RunError> {
+        let StageSpec::Cyclic {
+            max_cycles,
+            ru_limit,
+            strain_limit,
+            inertial,
+            min_speed,
+            ..
+        } = *stage
+        else {
+            unreachable!("cyclic_step runs cyclic stages")
+        };
+        let p0 = self.p0;
+        let st = measure::wall_stresses(&self.sim).unwrap_or([0.0; 4]);
+        let (sx, sy) = (0.5 * (st[0] + st[1]), 0.5 * (st[2] + st[3]));
+        let (p, tau) = (0.5 * (sx + sy), 0.5 * (sy - sx));
+        // Reverse at the peak; a CSR change takes effect here.
+        if self.state.direction * tau >= self.state.csr * p0 {
+            self.state.direction = -self.state.direction;
+            self.state.reversals += 1;
+            if let Some(c) = self.pending_csr.take() {
+                self.events.push(format!(
+                    "step {}: CSR {:.3} -> {:.3} at reversal {}",
+                    self.total_steps(),
+                    self.state.csr,
+                    c,
+                    self.state.reversals
+                ));
+                self.state.csr = c;
+            }
+            self.record();
+            if self.cycles() >= max_cycles {
+                self.end_cyclic("none");
+                return Ok(true);
+            }
+        }
+        let tau_cyc = self.state.csr * p0;
+        let (a, b) = self
+            .sim
+            .walls()
+            .map(|w| (w.width(), w.height()))
+            .expect("cyclic stages have walls");
+        // Fastest shear rate from the inertial-number limit, at the current
+        // mean stress (floored so that a liquefying sample still moves).
+        let rho = self.sim.params().density;
+        let gdot_max = inertial / (self.state.d50 * (rho / p.max(0.05 * p0)).sqrt());
+        let frac = ((tau_cyc - self.state.direction * tau) / tau_cyc).clamp(min_speed, 1.0);
+        let gdot = frac * gdot_max;
+        self.state.inertial_max = self
+            .state
+            .inertial_max
+            .max(gdot * self.state.d50 * (rho / p.max(0.05 * p0)).sqrt());
+        // γ̇ = ε̇y − ε̇x = 2Vy/b + 2Vx/a with Vx = (b/a)Vy (constant area).
+        let vy = gdot / (2.0 / b + 2.0 * b / (a * a));
+        let dt = self.sim.dt();
+        let s = self.state.direction;
+        // Side walls: exactly the speed that keeps the area at A0 after this step.
+        let b_next = b - 2.0 * s * vy * dt;
+        let vx_out = (self.state.area0 / b_next - a) / (2.0 * dt);
+        if let Some(w) = self.sim.walls_mut() {
+            w.drive = [
+                WallDrive::Velocity(-vx_out),
+                WallDrive::Velocity(-vx_out),
+                WallDrive::Velocity(s * vy),
+                WallDrive::Velocity(s * vy),
+            ];
+        }
+        let before = self.total_steps() / self.record_every;
+        self.sim.run(1)?;
+        self.state.steps += 1;
+        if self.total_steps() / self.record_every > before {
+            self.record();
+        }
+        let st = measure::wall_stresses(&self.sim).unwrap_or([0.0; 4]);
+        let p = 0.25 * st.iter().sum::<Real>();
+        let (a, b) = self
+            .sim
+            .walls()
+            .map(|w| (w.width(), w.height()))
+            .expect("walls");
+        let gamma = (1.0 - b / self.reference.1) - (1.0 - a / self.reference.0);
+        if (p0 - p) / p0 >= ru_limit {
+            self.end_cyclic("R_u");
+            return Ok(true);
+        }
+        if gamma.abs() > strain_limit {
+            self.end_cyclic("strain");
+            return Ok(true);
+        }
+        Ok(false)
+    }
+
+    fn end_cyclic(&mut self, criterion: &str) {
+        let l = Liquefaction {
+            csr: self.state.csr,
+            p0: self.p0,
+            e0: self.state.e0,
+            cycles: self.cycles(),
+            criterion: criterion.to_string(),
+            inertial_max: self.state.inertial_max,
+        };
+        self.events.push(match criterion {
+            "none" => format!(
+                "step {}: no liquefaction in {} cycles at CSR {:.3}",
+                self.total_steps(),
+                l.cycles,
+                l.csr
+            ),
+            c => format!(
+                "step {}: liquefied by {c} after {} cycles at CSR {:.3}",
+                self.total_steps(),
+                l.cycles,
+                l.csr
+            ),
+        });
+        self.liquefaction = Some(l);
+    }
+
     fn not_reached(&self, target: Real, max_steps: u64) -> String {
         let s = measure::wall_stresses(&self.sim).unwrap_or([0.0; 4]);
         format!(
@@ -614,6 +806,29 @@ impl Run {
             StageSpec::Compact { p0, max_speed, .. } => {
                 self.state.target = p0;
                 self.set_servo(p0, max_speed);
+            }
+            StageSpec::Cyclic { csr, .. } => {
+                if self.p0 <= 0.0 {
+                    return Err(stage_err(
+                        stage,
+                        "needs a consolidated sample: put a consolidate or compact stage before it",
+                    ));
+                }
+                let Some(w) = self.sim.walls() else {
+                    return Err(stage_err(stage, "needs walls"));
+                };
+                self.state.area0 = w.area();
+                self.state.direction = 1.0;
+                self.state.csr = self.pending_csr.take().unwrap_or(csr);
+                let d: Vec<Real> = self
+                    .sim
+                    .grains()
+                    .area
+                    .iter()
+                    .map(|a| 2.0 * (a / std::f64::consts::PI).sqrt())
+                    .collect();
+                self.state.d50 = crate::prep::psd::area_quantile(&d, 0.5);
+                self.state.e0 = measure::void_ratio(&self.sim).unwrap_or(Real::NAN);
             }
             StageSpec::Strain { rate_x, rate_y, .. } => {
                 if let Some(w) = self.sim.walls_mut() {
@@ -711,6 +926,8 @@ impl Run {
             paused: self.paused,
             orientation: self.orientation,
             seed: self.seed,
+            pending_csr: self.pending_csr,
+            liquefaction: self.liquefaction.clone(),
         }
     }
 
@@ -734,6 +951,8 @@ impl Run {
             material,
             orientation: c.orientation,
             seed: c.seed,
+            pending_csr: c.pending_csr,
+            liquefaction: c.liquefaction,
         })
     }
 }

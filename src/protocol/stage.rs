@@ -79,6 +79,29 @@ pub enum StageSpec {
         /// Give up after this many steps.
         max_steps: u64,
     },
+    /// Undrained cyclic pure shear (SPEC §6): constant volume, the top and
+    /// bottom walls in, the sides out (and back), stress-controlled to
+    /// `±csr·p0'`, until liquefaction (`R_u ≥ ru_limit` or
+    /// `|γ| > strain_limit`) or `max_cycles`.
+    Cyclic {
+        /// Cyclic stress ratio `τ_cyc/p0'`.
+        csr: Real,
+        /// Most load cycles. Default 50.
+        #[serde(default = "default_max_cycles")]
+        max_cycles: Real,
+        /// Pore-pressure ratio at liquefaction. Default 0.9 (paper).
+        #[serde(default = "default_ru")]
+        ru_limit: Real,
+        /// Shear strain at liquefaction. Default 0.15 (paper).
+        #[serde(default = "default_strain")]
+        strain_limit: Real,
+        /// Largest inertial number `γ̇·d50·sqrt(ρ/p')`. Default 1e-3.
+        #[serde(default = "default_inertial")]
+        inertial: Real,
+        /// Slowest speed near the peak, as a fraction of the fastest. Default 0.05.
+        #[serde(default = "default_min_speed")]
+        min_speed: Real,
+    },
     /// Walls at set strain rates (compression positive, 1/s) until the
     /// larger strain reaches `strain`.
     Strain {
@@ -89,6 +112,22 @@ pub enum StageSpec {
         /// Final strain.
         strain: Real,
     },
+}
+
+fn default_max_cycles() -> Real {
+    50.0
+}
+fn default_ru() -> Real {
+    0.9
+}
+fn default_strain() -> Real {
+    0.15
+}
+fn default_inertial() -> Real {
+    1e-3
+}
+fn default_min_speed() -> Real {
+    0.05
 }
 
 fn check(field: &str, v: Real, ok: bool, allowed: &str) -> Result<(), InputError> {
@@ -110,6 +149,7 @@ impl StageSpec {
             StageSpec::Consolidate { .. } => "consolidate",
             StageSpec::Compact { .. } => "compact",
             StageSpec::Strain { .. } => "strain",
+            StageSpec::Cyclic { .. } => "cyclic",
         }
     }
 
@@ -233,6 +273,46 @@ impl StageSpec {
                     "must be finite and > 0 (m/s)",
                 )?;
                 steps("max_steps", max_steps)
+            }
+            StageSpec::Cyclic {
+                csr,
+                max_cycles,
+                ru_limit,
+                strain_limit,
+                inertial,
+                min_speed,
+            } => {
+                check(&f("csr"), csr, csr > 0.0 && csr <= 2.0, "must be in (0, 2]")?;
+                check(
+                    &f("max_cycles"),
+                    max_cycles,
+                    (0.5..=1e5).contains(&max_cycles),
+                    "must be in [0.5, 1e5] (cycles)",
+                )?;
+                check(
+                    &f("ru_limit"),
+                    ru_limit,
+                    ru_limit > 0.0 && ru_limit <= 1.0,
+                    "must be in (0, 1]",
+                )?;
+                check(
+                    &f("strain_limit"),
+                    strain_limit,
+                    strain_limit > 0.0 && strain_limit < 1.0,
+                    "must be in (0, 1)",
+                )?;
+                check(
+                    &f("inertial"),
+                    inertial,
+                    inertial > 0.0 && inertial <= 0.1,
+                    "must be in (0, 0.1]",
+                )?;
+                check(
+                    &f("min_speed"),
+                    min_speed,
+                    min_speed > 0.0 && min_speed <= 1.0,
+                    "must be in (0, 1]",
+                )
             }
             StageSpec::Strain {
                 rate_x,

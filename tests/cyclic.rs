@@ -1,0 +1,131 @@
+//! Contract: undrained cyclic pure shear (SPEC §6).
+//! * The area stays at A0 (|ΔA/A0| < 1e-6 at every recorded row); the shear
+//!   stress reaches ±τ_cyc and reverses there; N counts half cycles.
+//! * In the elastic limit (very small CSR, very high friction) R_u stays
+//!   near 0 and p' near p0'.
+//! * A CSR beyond the sample's strength ends by the strain criterion within
+//!   a few cycles, not a hang.
+//! * A CSR change takes effect at the next reversal and is in the history.
+
+use grainlab::io::preset::Preset;
+use grainlab::protocol::{Run, Status};
+use std::path::Path;
+
+fn lib() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/shape_library"))
+}
+
+/// A dense 3 mm box of circles consolidated to 40 kPa, then cycled.
+fn run(mu: f64, cyclic: &str) -> Run {
+    let text = format!(
+        r#"
+name = "cyclic test"
+seed = 5
+[sample]
+material = "circles"
+width = 3e-3
+height = 3e-3
+[engine]
+mu = {mu}
+[preparation]
+method = "compaction"
+max_cycles = 0
+[consolidation]
+p0 = 40e3
+[[stage]]
+kind = "cyclic"
+{cyclic}
+[output]
+record_every = 20
+"#
+    );
+    Preset::parse(&text, Path::new("cyclic.toml"))
+        .unwrap()
+        .build(lib(), Path::new("."))
+        .unwrap()
+}
+
+#[test]
+fn constant_area_reversals_at_tau_cyc_and_half_cycles() {
+    let mut r = run(1.0, "csr = 0.05\nmax_cycles = 2");
+    assert_eq!(r.run_to_end().unwrap(), Status::Finished);
+    let l = r.liquefaction().unwrap().clone();
+    println!("{l:?}");
+    let rows: Vec<_> = r.history().iter().filter(|h| h.stage == "cyclic").collect();
+    for h in &rows {
+        let area = (1.0 - h.eps_x) * (1.0 - h.eps_y);
+        assert!((area - 1.0).abs() < 1e-6, "area drift {:.2e}", area - 1.0);
+    }
+    if l.criterion == "none" {
+        assert_eq!(l.cycles, 2.0, "stopped at the cycle limit");
+        // Reversal rows: each half cycle reached the peak of its sign.
+        let tau = 0.05 * 40e3;
+        let peaks: Vec<f64> = rows
+            .windows(2)
+            .filter(|w| w[1].cycle > w[0].cycle)
+            .map(|w| w[1].q)
+            .collect();
+        assert_eq!(peaks.len(), 4, "four reversals in two cycles");
+        for (k, q) in peaks.iter().enumerate() {
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            assert!(
+                sign * q >= 0.97 * tau,
+                "reversal {k} at q = {q}, τ_cyc = {tau}"
+            );
+        }
+    }
+    assert!(l.inertial_max <= 1e-3 * (1.0 + 1e-9));
+}
+
+#[test]
+fn elastic_limit_keeps_ru_near_zero() {
+    let mut r = run(10.0, "csr = 0.005\nmax_cycles = 2");
+    r.run_to_end().unwrap();
+    let l = r.liquefaction().unwrap();
+    let worst = r
+        .history()
+        .iter()
+        .filter(|h| h.stage == "cyclic")
+        .map(|h| h.r_u.abs())
+        .fold(0.0, f64::max);
+    println!("elastic limit: {:?}; largest |R_u| {worst:.4}", l.criterion);
+    assert_eq!(l.criterion, "none");
+    assert!(worst < 0.05, "R_u stays near 0: {worst}");
+}
+
+#[test]
+fn csr_beyond_strength_ends_by_strain() {
+    let mut r = run(0.25, "csr = 1.5\nmax_cycles = 20");
+    r.run_to_end().unwrap();
+    let l = r.liquefaction().unwrap();
+    println!("CSR 1.5: {:?} after {} cycles", l.criterion, l.cycles);
+    assert_eq!(l.criterion, "strain");
+    assert!(l.cycles <= 1.0);
+}
+
+#[test]
+fn csr_change_applies_at_the_next_reversal() {
+    let mut r = run(1.0, "csr = 0.05\nmax_cycles = 3");
+    // Up to the first reversal.
+    while r.cycles() < 0.5 {
+        assert_ne!(
+            r.advance(1).unwrap(),
+            Status::Finished,
+            "reached the first reversal"
+        );
+    }
+    r.set_csr(0.08);
+    assert_eq!(r.pending_csr(), Some(0.08));
+    while r.cycles() < 1.0 && r.liquefaction().is_none() {
+        assert_eq!(r.csr(), 0.05, "pending until the next reversal");
+        r.advance(1).unwrap();
+    }
+    if r.liquefaction().is_none() {
+        assert_eq!(r.csr(), 0.08, "in force from the next reversal");
+        assert!(
+            r.history().iter().any(|h| h.csr == 0.08),
+            "recorded in the history"
+        );
+        assert!(r.events().iter().any(|e| e.contains("CSR 0.050 -> 0.080")));
+    }
+}
