@@ -66,6 +66,9 @@ pub enum Command {
         #[arg(long)]
         library: Option<PathBuf>,
     },
+    /// CSR–N sweeps over materials × preparations × CSR × seeds (rerunning
+    /// resumes; `merge` joins shards).
+    Sweep(SweepArgs),
     /// The shape library: grain outlines of six materials and their disk clumps.
     Shapes {
         /// Library directory (default: $GRAINLAB_LIBRARY, else ./shape_library;
@@ -137,5 +140,39 @@ pub enum ShapesAction {
         /// Disk budgets.
         #[arg(long, value_delimiter = ',', default_value = "1,3,5,8,12,20,32")]
         budgets: Vec<usize>,
+    },
+}
+
+/// `grainlab sweep SWEEP.toml --out DIR` or `grainlab sweep merge DIR...`.
+#[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SweepArgs {
+    /// `merge`.
+    #[command(subcommand)]
+    pub merge: Option<SweepCommand>,
+    /// The sweep file.
+    pub file: Option<PathBuf>,
+    /// Output directory: one directory per job, plus csr_n.csv and figures.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Run only every N-th job, starting at the K-th: `K/N` (cluster arrays).
+    #[arg(long, default_value = "1/1")]
+    pub shard: String,
+    /// Jobs at a time (default: the number of cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Shape library directory.
+    #[arg(long, global = true)]
+    pub library: Option<PathBuf>,
+}
+
+/// Sweep subcommands.
+#[derive(Debug, Subcommand)]
+pub enum SweepCommand {
+    /// Join shard directories: csr_n.csv and figures go into the first.
+    Merge {
+        /// The shard output directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
     },
 }

@@ -40,6 +40,7 @@ pub mod protocol;
 pub mod scene;
 pub mod shapes;
 pub mod sim;
+pub mod sweep;
 pub mod timestep;
 
 pub use error::{InputError, SimError};

@@ -18,6 +18,7 @@ fn main() -> ExitCode {
             threads,
             json,
         } => commands::bench(&packing, steps, warmup, threads as usize, json),
+        cli::Command::Sweep(a) => commands::sweep(a),
         cli::Command::Shapes { library, action } => commands::shapes(library.as_deref(), action),
         cli::Command::Run {
             preset,

@@ -315,6 +315,52 @@ impl Preset {
         Ok(preset)
     }
 
+    /// A preset made in code (sweeps): the defaults of every section but
+    /// those given.
+    pub fn new(
+        name: String,
+        seed: u64,
+        sample: SampleSpec,
+        preparation: PreparationSpec,
+        stages: Vec<StageSpec>,
+        output: OutputSpec,
+    ) -> Preset {
+        Preset {
+            name,
+            description: String::new(),
+            seed,
+            sample,
+            engine: EngineSpec::default(),
+            preparation,
+            consolidation: ConsolidationSpec::default(),
+            stages,
+            output,
+            source: None,
+        }
+    }
+
+    /// Checks a preset made in code.
+    pub fn check(&self) -> Result<(), InputError> {
+        self.validate()
+    }
+
+    /// The default pluviation or compaction.
+    pub fn preparation_named(name: &str) -> Option<PreparationSpec> {
+        match name {
+            "pluviation" => Some(PreparationSpec::Pluviation {
+                damping: pluv_damping(),
+                ubf: pluv_ubf(),
+            }),
+            "compaction" => Some(PreparationSpec::Compaction {
+                initial_void_ratio: e0(),
+                target_void_ratio: e_target(),
+                unload: unload(),
+                max_cycles: cycles(),
+            }),
+            _ => None,
+        }
+    }
+
     /// An error with the preset's file and the line of its field.
     fn locate(&self, e: InputError) -> InputError {
         let Some((path, text)) = &self.source else {

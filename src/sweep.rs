@@ -1,0 +1,388 @@
+//! CSR–N sweeps: materials × preparations × CSR values × seeds, each job a
+//! complete run in its own directory. Jobs run in parallel (rayon, one
+//! thread each); a job whose `summary.json` says finished is never run
+//! again, so rerunning a sweep resumes it; `shard K/N` takes every N-th job
+//! for cluster arrays; `merge` joins shard directories into `csr_n.csv` and
+//! one CSR–N figure (log N) per preparation.
+
+use crate::error::InputError;
+use crate::io::figures::{plot, Series};
+use crate::io::output::write_atomic;
+use crate::io::preset::{OutputSpec, Preset, SampleSpec};
+use crate::math::Real;
+use crate::protocol::StageSpec;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A sweep file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Title.
+    pub name: String,
+    /// Material keys.
+    pub materials: Vec<String>,
+    /// `pluviation` and/or `compaction`.
+    pub preparations: Vec<String>,
+    /// Cyclic stress ratios.
+    pub csr: Vec<Real>,
+    /// Seeds.
+    pub seeds: Vec<u64>,
+    /// Cycle limit of each test. Default 30.
+    #[serde(default = "thirty")]
+    pub max_cycles: Real,
+    /// Sample size (m). Default 5 mm.
+    #[serde(default = "five_mm")]
+    pub size: Real,
+}
+
+fn thirty() -> Real {
+    30.0
+}
+fn five_mm() -> Real {
+    5e-3
+}
+
+/// One job of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Job {
+    /// Directory name.
+    pub key: String,
+    /// The run.
+    pub preset: Preset,
+    /// Material key.
+    pub material: String,
+    /// Preparation.
+    pub preparation: String,
+    /// CSR.
+    pub csr: Real,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// One row of `csr_n.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// Material key.
+    pub material: String,
+    /// Preparation.
+    pub preparation: String,
+    /// CSR.
+    pub csr: Real,
+    /// Seed.
+    pub seed: u64,
+    /// Void ratio when cycling began.
+    pub e0: Real,
+    /// Cycles to liquefaction (or run, for `none`).
+    pub n: Real,
+    /// `R_u`, `strain`, `none`, or `failed: …`.
+    pub criterion: String,
+}
+
+impl SweepSpec {
+    /// Reads and checks a sweep file.
+    pub fn read(path: &Path) -> Result<SweepSpec, InputError> {
+        let text = std::fs::read_to_string(path).map_err(|e| InputError::File {
+            path: path.to_path_buf(),
+            line: None,
+            message: format!("cannot read: {e}"),
+        })?;
+        let s: SweepSpec = toml::from_str(&text).map_err(|e| InputError::File {
+            path: path.to_path_buf(),
+            line: e
+                .span()
+                .map(|sp| text[..sp.start].matches('\n').count() + 1),
+            message: e.message().to_string(),
+        })?;
+        let bad = |m: String| InputError::File {
+            path: path.to_path_buf(),
+            line: None,
+            message: m,
+        };
+        if s.materials.is_empty()
+            || s.preparations.is_empty()
+            || s.csr.is_empty()
+            || s.seeds.is_empty()
+        {
+            return Err(bad(
+                "materials, preparations, csr and seeds must each list at least one value".into(),
+            ));
+        }
+        for j in s.jobs() {
+            j.preset
+                .check()
+                .map_err(|e| bad(format!("job {}: {e}", j.key)))?;
+        }
+        for p in &s.preparations {
+            if Preset::preparation_named(p).is_none() {
+                return Err(bad(format!(
+                    "preparations: `{p}` is not pluviation or compaction"
+                )));
+            }
+        }
+        Ok(s)
+    }
+
+    /// Every job, in a fixed order.
+    pub fn jobs(&self) -> Vec<Job> {
+        let mut out = Vec::new();
+        for m in &self.materials {
+            for p in &self.preparations {
+                for &csr in &self.csr {
+                    for &seed in &self.seeds {
+                        let key = format!("{m}_{p}_csr{csr:.3}_seed{seed}");
+                        let sample = SampleSpec {
+                            material: m.clone(),
+                            width: self.size,
+                            height: self.size,
+                            ..SampleSpec::default()
+                        };
+                        let stage = StageSpec::Cyclic {
+                            csr,
+                            max_cycles: self.max_cycles,
+                            ru_limit: 0.9,
+                            strain_limit: 0.15,
+                            inertial: 1e-3,
+                            min_speed: 0.05,
+                        };
+                        let prep = Preset::preparation_named(p).unwrap_or(
+                            crate::io::preset::PreparationSpec::Pluviation {
+                                damping: 0.3,
+                                ubf: 1e-2,
+                            },
+                        );
+                        let preset = Preset::new(
+                            key.clone(),
+                            seed,
+                            sample,
+                            prep,
+                            vec![stage],
+                            OutputSpec {
+                                record_every: 200,
+                                svg: false,
+                                vtk: false,
+                            },
+                        );
+                        out.push(Job {
+                            key,
+                            preset,
+                            material: m.clone(),
+                            preparation: p.clone(),
+                            csr,
+                            seed,
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Whether a job's directory holds a finished run.
+pub fn finished(dir: &Path) -> bool {
+    std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|v| v["status"] == "finished")
+}
+
+/// Runs one job into `dir` (a complete run directory).
+pub fn run_job(job: &Job, dir: &Path, library: &Path) -> Result<(), String> {
+    let mut run = job
+        .preset
+        .build(library, Path::new("."))
+        .map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    let t0 = std::time::Instant::now();
+    let result = run.run_to_end();
+    let status = match &result {
+        Ok(_) => "finished".to_string(),
+        Err(e) => format!("failed: {e}"),
+    };
+    let io =
+        |name: &str, text: &str| write_atomic(&dir.join(name), text).map_err(|e| e.to_string());
+    io("history.csv", &crate::io::output::history_csv(&run))?;
+    io(
+        "preset.toml",
+        &toml::to_string(&job.preset).map_err(|e| e.to_string())?,
+    )?;
+    io(
+        "stress_path.svg",
+        &crate::io::figures::stress_path(run.history(), &job.key, run.p0()),
+    )?;
+    let summary = crate::io::output::summary(
+        &run,
+        &job.key,
+        &job.key,
+        job.seed,
+        &status,
+        t0.elapsed().as_secs_f64(),
+    );
+    io(
+        "summary.json",
+        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
+    )?;
+    result.map(|_| ()).map_err(|e| e.to_string())
+}
+
+/// Runs the sweep's jobs (`shard` = (k, n): jobs with index ≡ k−1 mod n)
+/// into `out`, `jobs` at a time; returns (run, skipped, failed).
+pub fn run(
+    spec: &SweepSpec,
+    out: &Path,
+    library: &Path,
+    shard: (usize, usize),
+    jobs: usize,
+) -> (usize, usize, usize) {
+    use rayon::prelude::*;
+    let mine: Vec<Job> = spec
+        .jobs()
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| i % shard.1 == shard.0 - 1)
+        .map(|(_, j)| j)
+        .collect();
+    let todo: Vec<&Job> = mine
+        .iter()
+        .filter(|j| !finished(&out.join(&j.key)))
+        .collect();
+    let skipped = mine.len() - todo.len();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .expect("a thread pool");
+    let failed = pool.install(|| {
+        todo.par_iter()
+            .filter(|j| run_job(j, &out.join(&j.key), library).is_err())
+            .count()
+    });
+    (todo.len(), skipped, failed)
+}
+
+/// Reads the outcome of every job directory under `dirs`.
+pub fn collect(dirs: &[PathBuf]) -> Vec<Outcome> {
+    let mut out = Vec::new();
+    for d in dirs {
+        let Ok(rd) = std::fs::read_dir(d) else {
+            continue;
+        };
+        let mut entries: Vec<PathBuf> = rd
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.join("summary.json").exists())
+            .collect();
+        entries.sort();
+        for e in entries {
+            let Ok(v) = std::fs::read_to_string(e.join("summary.json"))
+                .map(|t| serde_json::from_str::<serde_json::Value>(&t).unwrap_or_default())
+            else {
+                continue;
+            };
+            let Ok(p) = std::fs::read_to_string(e.join("preset.toml")) else {
+                continue;
+            };
+            let Ok(preset) = toml::from_str::<Preset>(&p) else {
+                continue;
+            };
+            let prep = match preset.preparation {
+                crate::io::preset::PreparationSpec::Pluviation { .. } => "pluviation",
+                crate::io::preset::PreparationSpec::Compaction { .. } => "compaction",
+                crate::io::preset::PreparationSpec::Packing { .. } => "packing",
+            };
+            let csr = preset
+                .stages
+                .iter()
+                .find_map(|s| {
+                    if let StageSpec::Cyclic { csr, .. } = s {
+                        Some(*csr)
+                    } else {
+                        None
+                    }
+                })
+                .unwrap_or(Real::NAN);
+            let l = &v["liquefaction"];
+            let status = v["status"].as_str().unwrap_or("").to_string();
+            out.push(Outcome {
+                material: preset.sample.material.clone(),
+                preparation: prep.to_string(),
+                csr,
+                seed: preset.seed,
+                e0: l["e0"].as_f64().unwrap_or(Real::NAN),
+                n: l["cycles"].as_f64().unwrap_or(Real::NAN),
+                criterion: if status == "finished" {
+                    l["criterion"].as_str().unwrap_or("none").to_string()
+                } else {
+                    status
+                },
+            });
+        }
+    }
+    out.sort_by(|a, b| {
+        (&a.material, &a.preparation, a.seed)
+            .cmp(&(&b.material, &b.preparation, b.seed))
+            .then(a.csr.total_cmp(&b.csr))
+    });
+    out
+}
+
+/// Writes `csr_n.csv` and `csr_n_{preparation}.svg` into `into`.
+pub fn write_results(outcomes: &[Outcome], into: &Path) -> std::io::Result<()> {
+    let mut csv = String::from("material,preparation,csr,seed,e0,N,criterion\n");
+    for o in outcomes {
+        csv += &format!(
+            "{},{},{},{},{},{},{}\n",
+            o.material,
+            o.preparation,
+            o.csr,
+            o.seed,
+            o.e0,
+            o.n,
+            o.criterion.replace(',', ";")
+        );
+    }
+    write_atomic(&into.join("csr_n.csv"), &csv)?;
+    let colours = [
+        "#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02",
+    ];
+    let mut preps: Vec<&str> = outcomes.iter().map(|o| o.preparation.as_str()).collect();
+    preps.sort();
+    preps.dedup();
+    for prep in preps {
+        let mut mats: Vec<&str> = outcomes
+            .iter()
+            .filter(|o| o.preparation == prep)
+            .map(|o| o.material.as_str())
+            .collect();
+        mats.sort();
+        mats.dedup();
+        let series: Vec<Series> = mats
+            .iter()
+            .enumerate()
+            .map(|(k, m)| Series {
+                name: m,
+                // log10 N (at least half a cycle); runs without liquefaction are left out.
+                points: outcomes
+                    .iter()
+                    .filter(|o| {
+                        o.preparation == prep
+                            && o.material == *m
+                            && (o.criterion == "R_u" || o.criterion == "strain")
+                    })
+                    .map(|o| (o.n.max(0.5).log10(), o.csr))
+                    .collect(),
+                colour: colours[k % colours.len()],
+            })
+            .collect();
+        write_atomic(
+            &into.join(format!("csr_n_{prep}.svg")),
+            &plot(
+                &format!("CSR against cycles to liquefaction — {prep}"),
+                "log10 N (cycles)",
+                "CSR",
+                &series,
+                &[],
+            ),
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,107 @@
+//! Contract: sweeps. Every job's directory is complete on its own; a rerun
+//! skips finished jobs; two shards merged give the same csr_n.csv as the
+//! unsharded sweep.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const SWEEP: &str = r#"
+name = "tiny sweep"
+materials = ["circles"]
+preparations = ["compaction"]
+csr = [0.05, 0.3]
+seeds = [1, 2]
+max_cycles = 2
+size = 2.5e-3
+"#;
+
+fn grainlab(args: &[&str]) -> String {
+    let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("shape_library");
+    let out = Command::new(env!("CARGO_BIN_EXE_grainlab"))
+        .args(args)
+        .arg("--library")
+        .arg(lib)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("grainlab-sweep-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn rerun_skips_finished_and_shards_merge_to_the_whole() {
+    let d = dir("all");
+    let sweep = d.join("sweep.toml");
+    std::fs::write(&sweep, SWEEP).unwrap();
+    let whole = d.join("whole");
+    let first = grainlab(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--out",
+        whole.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
+    assert!(
+        first.contains("ran 4 jobs") && first.contains("skipped 0"),
+        "{first}"
+    );
+    for entry in std::fs::read_dir(&whole).unwrap() {
+        let p = entry.unwrap().path();
+        if p.is_dir() {
+            for f in [
+                "summary.json",
+                "history.csv",
+                "preset.toml",
+                "stress_path.svg",
+            ] {
+                assert!(p.join(f).exists(), "{} lacks {f}", p.display());
+            }
+        }
+    }
+    let again = grainlab(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--out",
+        whole.to_str().unwrap(),
+    ]);
+    assert!(
+        again.contains("ran 0 jobs") && again.contains("skipped 4"),
+        "a rerun recomputes nothing: {again}"
+    );
+
+    let (s1, s2) = (d.join("shard1"), d.join("shard2"));
+    grainlab(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--out",
+        s1.to_str().unwrap(),
+        "--shard",
+        "1/2",
+    ]);
+    grainlab(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--out",
+        s2.to_str().unwrap(),
+        "--shard",
+        "2/2",
+    ]);
+    let merged = grainlab(&["sweep", "merge", s1.to_str().unwrap(), s2.to_str().unwrap()]);
+    assert!(merged.contains("merged 4 runs"), "{merged}");
+    let a = std::fs::read_to_string(whole.join("csr_n.csv")).unwrap();
+    let b = std::fs::read_to_string(s1.join("csr_n.csv")).unwrap();
+    assert_eq!(a, b, "shard + merge equals the unsharded sweep");
+    assert_eq!(a.lines().count(), 5);
+    assert!(s1.join("csr_n_compaction.svg").exists());
+}
