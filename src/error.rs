@@ -35,6 +35,15 @@ pub enum InputError {
 }
 
 impl InputError {
+    /// A TOML parse error in `text` (the contents of `path`), at its line.
+    pub fn toml(path: &std::path::Path, text: &str, e: &toml::de::Error) -> Self {
+        InputError::File {
+            path: path.to_path_buf(),
+            line: e.span().map(|s| text[..s.start].matches('\n').count() + 1),
+            message: e.message().to_string(),
+        }
+    }
+
     /// Shorthand for [`InputError::OutOfRange`].
     pub fn range(field: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
         InputError::OutOfRange {

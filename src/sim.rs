@@ -191,18 +191,7 @@ impl Simulation {
             .iter()
             .map(|k| k.r)
             .fold(Real::INFINITY, Real::min);
-        let pool = if params.threads > 1 {
-            Some(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(params.threads)
-                    .build()
-                    .map_err(|e| {
-                        InputError::Scene(format!("cannot start {} threads: {e}", params.threads))
-                    })?,
-            )
-        } else {
-            None
-        };
+        let pool = thread_pool(params.threads)?;
         let kinematic_list = (0..grains.len() as u32)
             .filter(|&g| grains.kinematic[g as usize])
             .collect();
@@ -834,18 +823,7 @@ impl Simulation {
             place(&mut disks.kin[d], &grains.state[g], disks.offset[d]);
             disks.kin[d].p0 = c.build_pos[d];
         }
-        let pool = if c.params.threads > 1 {
-            Some(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(c.params.threads)
-                    .build()
-                    .map_err(|e| {
-                        InputError::Scene(format!("cannot start {} threads: {e}", c.params.threads))
-                    })?,
-            )
-        } else {
-            None
-        };
+        let pool = thread_pool(c.params.threads)?;
         let kinematic_list = (0..grains.len() as u32)
             .filter(|&g| grains.kinematic[g as usize])
             .collect();
@@ -971,6 +949,18 @@ impl Simulation {
             + self.fresh_pairs.capacity() * size_of::<Pair>()
             + self.fresh_walls.capacity() * size_of::<WallCandidate>()
     }
+}
+
+/// A rayon pool for `threads` > 1 (none for one thread).
+fn thread_pool(threads: usize) -> Result<Option<rayon::ThreadPool>, InputError> {
+    if threads <= 1 {
+        return Ok(None);
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map(Some)
+        .map_err(|e| InputError::Scene(format!("cannot start {threads} threads: {e}")))
 }
 
 /// What phase 2 reads.

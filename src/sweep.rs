@@ -87,13 +87,7 @@ impl SweepSpec {
             line: None,
             message: format!("cannot read: {e}"),
         })?;
-        let s: SweepSpec = toml::from_str(&text).map_err(|e| InputError::File {
-            path: path.to_path_buf(),
-            line: e
-                .span()
-                .map(|sp| text[..sp.start].matches('\n').count() + 1),
-            message: e.message().to_string(),
-        })?;
+        let s: SweepSpec = toml::from_str(&text).map_err(|e| InputError::toml(path, &text, &e))?;
         let bad = |m: String| InputError::File {
             path: path.to_path_buf(),
             line: None,

@@ -16,7 +16,11 @@ fn shipped_presets_are_valid() {
     let mut n = 0;
     for e in std::fs::read_dir(presets()).unwrap() {
         let p = e.unwrap().path();
-        if p.extension().is_some_and(|x| x == "toml") {
+        let is_sweep = p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("sweep_"));
+        if p.extension().is_some_and(|x| x == "toml") && is_sweep {
+            let s = grainlab::sweep::SweepSpec::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            assert!(!s.jobs().is_empty());
+        } else if p.extension().is_some_and(|x| x == "toml") {
             let preset = Preset::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("shape_library");
             preset

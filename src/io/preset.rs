@@ -304,11 +304,7 @@ impl Preset {
 
     /// Parses and checks a preset text; `path` names it in messages.
     pub fn parse(text: &str, path: &Path) -> Result<Preset, InputError> {
-        let preset: Preset = toml::from_str(text).map_err(|e| InputError::File {
-            path: path.to_path_buf(),
-            line: e.span().map(|s| text[..s.start].matches('\n').count() + 1),
-            message: e.message().to_string(),
-        })?;
+        let preset: Preset = toml::from_str(text).map_err(|e| InputError::toml(path, text, &e))?;
         let mut preset = preset;
         preset.source = Some((path.to_path_buf(), text.to_string()));
         preset.validate().map_err(|e| preset.locate(e))?;

@@ -130,6 +130,38 @@ fn default_min_speed() -> Real {
     0.05
 }
 
+/// The equilibrium and servo parameters shared by consolidate and compact.
+fn servo_checks(
+    at: &str,
+    tolerance: Real,
+    ubf: Real,
+    max_speed: Real,
+    max_steps: u64,
+) -> Result<(), InputError> {
+    let f = |n: &str| format!("{at}.{n}");
+    check(
+        &f("tolerance"),
+        tolerance,
+        tolerance > 0.0 && tolerance < 0.5,
+        "must be in (0, 0.5)",
+    )?;
+    check(&f("ubf"), ubf, ubf > 0.0 && ubf < 1.0, "must be in (0, 1)")?;
+    check(
+        &f("max_speed"),
+        max_speed,
+        max_speed > 0.0,
+        "must be finite and > 0 (m/s)",
+    )?;
+    if max_steps == 0 {
+        return Err(InputError::range(
+            &f("max_steps"),
+            0,
+            "must be >= 1 (steps)",
+        ));
+    }
+    Ok(())
+}
+
 fn check(field: &str, v: Real, ok: bool, allowed: &str) -> Result<(), InputError> {
     if v.is_finite() && ok {
         Ok(())
@@ -221,20 +253,7 @@ impl StageSpec {
                     (0.0..=p0).contains(&increment),
                     "must be in [0, p0] (Pa)",
                 )?;
-                check(
-                    &f("tolerance"),
-                    tolerance,
-                    tolerance > 0.0 && tolerance < 0.5,
-                    "must be in (0, 0.5)",
-                )?;
-                check(&f("ubf"), ubf, ubf > 0.0 && ubf < 1.0, "must be in (0, 1)")?;
-                check(
-                    &f("max_speed"),
-                    max_speed,
-                    max_speed > 0.0,
-                    "must be finite and > 0 (m/s)",
-                )?;
-                steps("max_steps", max_steps)
+                servo_checks(at, tolerance, ubf, max_speed, max_steps)
             }
             StageSpec::Compact {
                 p0,
@@ -259,20 +278,7 @@ impl StageSpec {
                     unload > 0.0 && unload < p0,
                     "must be in (0, p0) (Pa)",
                 )?;
-                check(
-                    &f("tolerance"),
-                    tolerance,
-                    tolerance > 0.0 && tolerance < 0.5,
-                    "must be in (0, 0.5)",
-                )?;
-                check(&f("ubf"), ubf, ubf > 0.0 && ubf < 1.0, "must be in (0, 1)")?;
-                check(
-                    &f("max_speed"),
-                    max_speed,
-                    max_speed > 0.0,
-                    "must be finite and > 0 (m/s)",
-                )?;
-                steps("max_steps", max_steps)
+                servo_checks(at, tolerance, ubf, max_speed, max_steps)
             }
             StageSpec::Cyclic {
                 csr,

@@ -325,11 +325,8 @@ impl MaterialFile {
     /// Parses and checks a file: every outline a simple polygon of unit
     /// area (within 1e-3), every disk radius positive.
     pub fn parse(text: &str, path: &Path) -> Result<MaterialFile, InputError> {
-        let file: MaterialFile = toml::from_str(text).map_err(|e| InputError::File {
-            path: path.to_path_buf(),
-            line: e.span().map(|s| text[..s.start].matches('\n').count() + 1),
-            message: e.message().to_string(),
-        })?;
+        let file: MaterialFile =
+            toml::from_str(text).map_err(|e| InputError::toml(path, text, &e))?;
         for g in &file.grains {
             let bad = |message: String| InputError::File {
                 path: path.to_path_buf(),
