@@ -16,9 +16,12 @@ fn shipped_presets_are_valid() {
     let mut n = 0;
     for e in std::fs::read_dir(presets()).unwrap() {
         let p = e.unwrap().path();
-        let is_sweep = p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("sweep_"));
+        let is_sweep = p
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("sweep_"));
         if p.extension().is_some_and(|x| x == "toml") && is_sweep {
-            let s = grainlab::sweep::SweepSpec::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            let s = grainlab::sweep::SweepSpec::read(&p)
+                .unwrap_or_else(|e| panic!("{}: {e}", p.display()));
             assert!(!s.jobs().is_empty());
         } else if p.extension().is_some_and(|x| x == "toml") {
             let preset = Preset::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));

@@ -119,6 +119,14 @@ struct StageState {
 /// A running protocol.
 pub struct Run {
     sim: Simulation,
+    material: Option<MaterialFile>,
+    d: RunData,
+}
+
+/// Everything about a run but the simulation and the material: what a
+/// checkpoint stores beside the simulation's own checkpoint.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct RunData {
     stages: Vec<StageSpec>,
     current: usize,
     state: StageState,
@@ -132,7 +140,6 @@ pub struct Run {
     events: Vec<String>,
     by_hand: bool,
     paused: bool,
-    material: Option<MaterialFile>,
     orientation: Orientation,
     seed: u64,
     pending_csr: Option<Real>,
@@ -143,23 +150,7 @@ pub struct Run {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RunCheckpoint {
     sim: Checkpoint,
-    stages: Vec<StageSpec>,
-    current: usize,
-    state: StageState,
-    history: Vec<HistoryRow>,
-    record_every: u64,
-    clock_steps: u64,
-    clock_time: Real,
-    p0: Real,
-    reference: (Real, Real),
-    results: Vec<StageResult>,
-    events: Vec<String>,
-    by_hand: bool,
-    paused: bool,
-    orientation: Orientation,
-    seed: u64,
-    pending_csr: Option<Real>,
-    liquefaction: Option<Liquefaction>,
+    data: RunData,
 }
 
 fn stage_err(stage: &StageSpec, message: impl Into<String>) -> RunError {
@@ -194,50 +185,52 @@ impl Run {
         let reference = sim.walls().map_or((1.0, 1.0), |w| (w.width(), w.height()));
         Ok(Run {
             sim,
-            stages,
-            current: 0,
-            state: StageState::default(),
-            history: Vec::new(),
-            record_every,
-            clock_steps: 0,
-            clock_time: 0.0,
-            p0: 0.0,
-            reference,
-            results: Vec::new(),
-            events: Vec::new(),
-            by_hand,
-            paused: false,
             material,
-            orientation,
-            seed,
-            pending_csr: None,
-            liquefaction: None,
+            d: RunData {
+                stages,
+                current: 0,
+                state: StageState::default(),
+                history: Vec::new(),
+                record_every,
+                clock_steps: 0,
+                clock_time: 0.0,
+                p0: 0.0,
+                reference,
+                results: Vec::new(),
+                events: Vec::new(),
+                by_hand,
+                paused: false,
+                orientation,
+                seed,
+                pending_csr: None,
+                liquefaction: None,
+            },
         })
     }
 
     /// How the cyclic test ended, once it has.
     pub fn liquefaction(&self) -> Option<&Liquefaction> {
-        self.liquefaction.as_ref()
+        self.d.liquefaction.as_ref()
     }
 
     /// Changes the cyclic stress ratio; it takes effect at the next reversal.
     pub fn set_csr(&mut self, csr: Real) {
-        self.pending_csr = Some(csr);
+        self.d.pending_csr = Some(csr);
     }
 
     /// A CSR change waiting for the next reversal.
     pub fn pending_csr(&self) -> Option<Real> {
-        self.pending_csr
+        self.d.pending_csr
     }
 
     /// The CSR in force, while cycling.
     pub fn csr(&self) -> Real {
-        self.state.csr
+        self.d.state.csr
     }
 
     /// Load cycles so far in the current cyclic stage, in halves.
     pub fn cycles(&self) -> Real {
-        self.state.reversals as Real / 2.0
+        self.d.state.reversals as Real / 2.0
     }
 
     /// The simulation.
@@ -246,54 +239,54 @@ impl Run {
     }
     /// History rows so far.
     pub fn history(&self) -> &[HistoryRow] {
-        &self.history
+        &self.d.history
     }
     /// Results of the finished stages.
     pub fn results(&self) -> &[StageResult] {
-        &self.results
+        &self.d.results
     }
     /// Events (stage changes, increments, compaction cycles).
     pub fn events(&self) -> &[String] {
-        &self.events
+        &self.d.events
     }
     /// The stages.
     pub fn stages(&self) -> &[StageSpec] {
-        &self.stages
+        &self.d.stages
     }
     /// Index of the current stage (`stages().len()` when finished).
     pub fn current(&self) -> usize {
-        self.current
+        self.d.current
     }
     /// Steps since the start of the run.
     pub fn total_steps(&self) -> u64 {
-        self.clock_steps + self.sim.step_count()
+        self.d.clock_steps + self.sim.step_count()
     }
     /// Simulated time since the start of the run (s).
     pub fn total_time(&self) -> Real {
-        self.clock_time + self.sim.time()
+        self.d.clock_time + self.sim.time()
     }
     /// The consolidation stress, once reached (Pa).
     pub fn p0(&self) -> Real {
-        self.p0
+        self.d.p0
     }
     /// The target of the current consolidation increment (Pa).
     pub fn current_target(&self) -> Real {
-        self.state.target
+        self.d.state.target
     }
 
     /// A rough fraction of the current stage done, for progress bars.
     pub fn stage_progress(&self) -> f64 {
-        let Some(stage) = self.stages.get(self.current) else {
+        let Some(stage) = self.d.stages.get(self.d.current) else {
             return 1.0;
         };
         let p = match *stage {
             StageSpec::Pluviate { max_steps, .. } | StageSpec::Relax { max_steps, .. } => {
-                self.state.steps as f64 / max_steps as f64
+                self.d.state.steps as f64 / max_steps as f64
             }
             StageSpec::Grow {
                 steps, relax_steps, ..
             } => {
-                (self.state.level as f64 + self.state.level_steps as f64 / relax_steps as f64)
+                (self.d.state.level as f64 + self.d.state.level_steps as f64 / relax_steps as f64)
                     / steps as f64
             }
             StageSpec::Convert => 0.0,
@@ -302,16 +295,16 @@ impl Run {
                 measure::wall_stresses(&self.sim).map_or(0.0, |s| s.iter().sum::<Real>() / 4.0 / p0)
             }
             StageSpec::Compact { max_cycles, .. } => {
-                self.state.cycles as f64 / (max_cycles as f64 + 1.0)
+                self.d.state.cycles as f64 / (max_cycles as f64 + 1.0)
             }
             StageSpec::Strain { strain, .. } => {
                 let w = self
                     .sim
                     .walls()
                     .map_or((1.0, 1.0), |w| (w.width(), w.height()));
-                (1.0 - w.0 / self.reference.0)
+                (1.0 - w.0 / self.d.reference.0)
                     .abs()
-                    .max((1.0 - w.1 / self.reference.1).abs())
+                    .max((1.0 - w.1 / self.d.reference.1).abs())
                     / strain
             }
         };
@@ -320,32 +313,32 @@ impl Run {
 
     /// Applies the next consolidation increment after a pause by hand.
     pub fn next_increment(&mut self) {
-        self.paused = false;
+        self.d.paused = false;
     }
 
     /// Advances up to `max_steps` steps (stopping early at a pause or the end).
     pub fn advance(&mut self, max_steps: u64) -> Result<Status, RunError> {
         let start = self.total_steps();
         while self.total_steps() - start < max_steps {
-            if self.current >= self.stages.len() {
+            if self.d.current >= self.d.stages.len() {
                 return Ok(Status::Finished);
             }
-            if self.paused {
+            if self.d.paused {
                 return Ok(Status::WaitingForIncrement);
             }
             let t0 = Instant::now();
-            let n = (CHUNK - self.state.chunk_done)
+            let n = (CHUNK - self.d.state.chunk_done)
                 .min(max_steps - (self.total_steps() - start))
                 .max(1);
             let done = self.step_stage(n);
-            self.state.wall_s += t0.elapsed().as_secs_f64();
+            self.d.state.wall_s += t0.elapsed().as_secs_f64();
             if done? {
                 self.finish_stage();
             }
         }
-        Ok(if self.current >= self.stages.len() {
+        Ok(if self.d.current >= self.d.stages.len() {
             Status::Finished
-        } else if self.paused {
+        } else if self.d.paused {
             Status::WaitingForIncrement
         } else {
             Status::Running
@@ -355,14 +348,14 @@ impl Run {
     /// Runs until the current stage is done (one equilibrium, by hand), or
     /// a pause.
     pub fn advance_stage(&mut self) -> Result<Status, RunError> {
-        let stage = self.current;
-        while self.current == stage {
+        let stage = self.d.current;
+        while self.d.current == stage {
             match self.advance(CHUNK)? {
                 Status::Running => {}
                 s => return Ok(s),
             }
         }
-        Ok(if self.current >= self.stages.len() {
+        Ok(if self.d.current >= self.d.stages.len() {
             Status::Finished
         } else {
             Status::Running
@@ -380,26 +373,30 @@ impl Run {
     }
 
     fn record(&mut self) {
-        let cycle = self.state.reversals as Real / 2.0;
-        let name = self.stages.get(self.current).map_or("done", |s| s.name());
+        let cycle = self.d.state.reversals as Real / 2.0;
+        let name = self
+            .d
+            .stages
+            .get(self.d.current)
+            .map_or("done", |s| s.name());
         let mut row = HistoryRow::measure(
             &self.sim,
             self.total_steps(),
             self.total_time(),
             name,
             cycle,
-            self.reference,
-            self.p0,
+            self.d.reference,
+            self.d.p0,
         );
-        row.csr = self.state.csr;
-        self.history.push(row);
+        row.csr = self.d.state.csr;
+        self.d.history.push(row);
     }
 
     fn run_steps(&mut self, n: u64) -> Result<(), RunError> {
-        let before = self.total_steps() / self.record_every;
+        let before = self.total_steps() / self.d.record_every;
         self.sim.run(n)?;
-        self.state.steps += n;
-        if self.total_steps() / self.record_every > before {
+        self.d.state.steps += n;
+        if self.total_steps() / self.d.record_every > before {
             self.record();
         }
         Ok(())
@@ -407,9 +404,9 @@ impl Run {
 
     /// Replaces the simulation (grains removed or resized), keeping the clock.
     fn replace(&mut self, scene: Scene) -> Result<(), RunError> {
-        let stage = self.stages[self.current].clone();
-        self.clock_steps += self.sim.step_count();
-        self.clock_time += self.sim.time();
+        let stage = self.d.stages[self.d.current].clone();
+        self.d.clock_steps += self.sim.step_count();
+        self.d.clock_time += self.sim.time();
         self.sim = Simulation::new(scene).map_err(|e| stage_err(&stage, e.to_string()))?;
         Ok(())
     }
@@ -457,17 +454,17 @@ impl Run {
     /// `n` steps of the current stage (at most to the end of its chunk);
     /// true when the stage is done.
     fn step_stage(&mut self, n: u64) -> Result<bool, RunError> {
-        let stage = self.stages[self.current].clone();
-        if !self.state.started {
-            self.state.started = true;
-            self.reference = self
+        let stage = self.d.stages[self.d.current].clone();
+        if !self.d.state.started {
+            self.d.state.started = true;
+            self.d.reference = self
                 .sim
                 .walls()
                 .map_or((1.0, 1.0), |w| (w.width(), w.height()));
-            self.events.push(format!(
+            self.d.events.push(format!(
                 "step {}: stage {} ({}) begins",
                 self.total_steps(),
-                self.current + 1,
+                self.d.current + 1,
                 stage.name()
             ));
             self.enter(&stage)?;
@@ -485,11 +482,11 @@ impl Run {
             return Ok(false);
         }
         self.run_steps(n)?;
-        self.state.chunk_done += n;
-        if self.state.chunk_done < CHUNK {
+        self.d.state.chunk_done += n;
+        if self.d.state.chunk_done < CHUNK {
             return Ok(false);
         }
-        self.state.chunk_done = 0;
+        self.d.state.chunk_done = 0;
         let chunk = CHUNK;
         match stage {
             StageSpec::Pluviate {
@@ -502,7 +499,7 @@ impl Run {
                     self.crop(height)?;
                     return Ok(true);
                 }
-                if self.state.steps >= max_steps {
+                if self.d.state.steps >= max_steps {
                     return Err(stage_err(&stage, format!("grains did not settle in {max_steps} steps (unbalanced-force ratio {:.2e})", measure::unbalanced_force_ratio(&self.sim))));
                 }
                 Ok(false)
@@ -512,16 +509,16 @@ impl Run {
                 steps,
                 relax_steps,
             } => {
-                self.state.level_steps += chunk;
-                if self.state.level_steps >= relax_steps {
-                    if self.state.level >= steps {
+                self.d.state.level_steps += chunk;
+                if self.d.state.level_steps >= relax_steps {
+                    if self.d.state.level >= steps {
                         return Ok(true);
                     }
-                    self.state.level += 1;
-                    self.state.level_steps = 0;
-                    let next = from + (1.0 - from) * self.state.level as Real / steps as Real;
-                    let scene = self.rescaled(next / self.state.scale);
-                    self.state.scale = next;
+                    self.d.state.level += 1;
+                    self.d.state.level_steps = 0;
+                    let next = from + (1.0 - from) * self.d.state.level as Real / steps as Real;
+                    let scene = self.rescaled(next / self.d.state.scale);
+                    self.d.state.scale = next;
                     self.replace(scene)?;
                 }
                 Ok(false)
@@ -529,7 +526,7 @@ impl Run {
             StageSpec::Convert | StageSpec::Cyclic { .. } => Ok(true),
             StageSpec::Relax { ubf, max_steps } => Ok(measure::unbalanced_force_ratio(&self.sim)
                 < ubf
-                || self.state.steps >= max_steps),
+                || self.d.state.steps >= max_steps),
             StageSpec::Consolidate {
                 p0,
                 increment,
@@ -538,28 +535,28 @@ impl Run {
                 max_speed,
                 max_steps,
             } => {
-                if self.at_equilibrium(self.state.target, tolerance, ubf) {
-                    if self.state.target >= p0 {
-                        self.p0 = p0;
+                if self.at_equilibrium(self.d.state.target, tolerance, ubf) {
+                    if self.d.state.target >= p0 {
+                        self.d.p0 = p0;
                         return Ok(true);
                     }
-                    self.events.push(format!(
+                    self.d.events.push(format!(
                         "step {}: increment to {:.0} Pa reached, e = {:.4}",
                         self.total_steps(),
-                        self.state.target,
+                        self.d.state.target,
                         measure::void_ratio(&self.sim).unwrap_or(Real::NAN)
                     ));
                     self.record();
-                    self.state.target = (self.state.target + increment).min(p0);
-                    self.set_servo(self.state.target, max_speed);
-                    if self.by_hand {
-                        self.paused = true;
+                    self.d.state.target = (self.d.state.target + increment).min(p0);
+                    self.set_servo(self.d.state.target, max_speed);
+                    if self.d.by_hand {
+                        self.d.paused = true;
                     }
                 }
-                if self.state.steps >= max_steps {
+                if self.d.state.steps >= max_steps {
                     return Err(stage_err(
                         &stage,
-                        self.not_reached(self.state.target, max_steps),
+                        self.not_reached(self.d.state.target, max_steps),
                     ));
                 }
                 Ok(false)
@@ -574,35 +571,35 @@ impl Run {
                 max_speed,
                 max_steps,
             } => {
-                if self.at_equilibrium(self.state.target, tolerance, ubf) {
-                    if self.state.unloading {
-                        self.state.unloading = false;
-                        self.state.target = p0;
+                if self.at_equilibrium(self.d.state.target, tolerance, ubf) {
+                    if self.d.state.unloading {
+                        self.d.state.unloading = false;
+                        self.d.state.target = p0;
                         self.set_servo(p0, max_speed);
                     } else {
                         let e = measure::void_ratio(&self.sim).unwrap_or(Real::NAN);
-                        self.events.push(format!(
+                        self.d.events.push(format!(
                             "step {}: at {:.0} Pa after {} unload/reload cycles, e = {:.4}",
                             self.total_steps(),
                             p0,
-                            self.state.cycles,
+                            self.d.state.cycles,
                             e
                         ));
                         self.record();
-                        if e <= target_e || self.state.cycles >= max_cycles {
-                            self.p0 = p0;
+                        if e <= target_e || self.d.state.cycles >= max_cycles {
+                            self.d.p0 = p0;
                             return Ok(true);
                         }
-                        self.state.cycles += 1;
-                        self.state.unloading = true;
-                        self.state.target = unload;
+                        self.d.state.cycles += 1;
+                        self.d.state.unloading = true;
+                        self.d.state.target = unload;
                         self.set_servo(unload, max_speed);
                     }
                 }
-                if self.state.steps >= max_steps {
+                if self.d.state.steps >= max_steps {
                     return Err(stage_err(
                         &stage,
-                        self.not_reached(self.state.target, max_steps),
+                        self.not_reached(self.d.state.target, max_steps),
                     ));
                 }
                 Ok(false)
@@ -612,8 +609,8 @@ impl Run {
                     .sim
                     .walls()
                     .map_or((1.0, 1.0), |w| (w.width(), w.height()));
-                let ex = (1.0 - w.0 / self.reference.0).abs();
-                let ey = (1.0 - w.1 / self.reference.1).abs();
+                let ex = (1.0 - w.0 / self.d.reference.0).abs();
+                let ey = (1.0 - w.1 / self.d.reference.1).abs();
                 Ok(ex.max(ey) >= strain)
             }
         }
@@ -632,23 +629,23 @@ impl Run {
         else {
             unreachable!("cyclic_step runs cyclic stages")
         };
-        let p0 = self.p0;
+        let p0 = self.d.p0;
         let st = measure::wall_stresses(&self.sim).unwrap_or([0.0; 4]);
         let (sx, sy) = (0.5 * (st[0] + st[1]), 0.5 * (st[2] + st[3]));
         let (p, tau) = (0.5 * (sx + sy), 0.5 * (sy - sx));
         // Reverse at the peak; a CSR change takes effect here.
-        if self.state.direction * tau >= self.state.csr * p0 {
-            self.state.direction = -self.state.direction;
-            self.state.reversals += 1;
-            if let Some(c) = self.pending_csr.take() {
-                self.events.push(format!(
+        if self.d.state.direction * tau >= self.d.state.csr * p0 {
+            self.d.state.direction = -self.d.state.direction;
+            self.d.state.reversals += 1;
+            if let Some(c) = self.d.pending_csr.take() {
+                self.d.events.push(format!(
                     "step {}: CSR {:.3} -> {:.3} at reversal {}",
                     self.total_steps(),
-                    self.state.csr,
+                    self.d.state.csr,
                     c,
-                    self.state.reversals
+                    self.d.state.reversals
                 ));
-                self.state.csr = c;
+                self.d.state.csr = c;
             }
             self.record();
             if self.cycles() >= max_cycles {
@@ -656,7 +653,7 @@ impl Run {
                 return Ok(true);
             }
         }
-        let tau_cyc = self.state.csr * p0;
+        let tau_cyc = self.d.state.csr * p0;
         let (a, b) = self
             .sim
             .walls()
@@ -665,20 +662,21 @@ impl Run {
         // Fastest shear rate from the inertial-number limit, at the current
         // mean stress (floored so that a liquefying sample still moves).
         let rho = self.sim.params().density;
-        let gdot_max = inertial / (self.state.d50 * (rho / p.max(0.05 * p0)).sqrt());
-        let frac = ((tau_cyc - self.state.direction * tau) / tau_cyc).clamp(min_speed, 1.0);
+        let gdot_max = inertial / (self.d.state.d50 * (rho / p.max(0.05 * p0)).sqrt());
+        let frac = ((tau_cyc - self.d.state.direction * tau) / tau_cyc).clamp(min_speed, 1.0);
         let gdot = frac * gdot_max;
-        self.state.inertial_max = self
+        self.d.state.inertial_max = self
+            .d
             .state
             .inertial_max
-            .max(gdot * self.state.d50 * (rho / p.max(0.05 * p0)).sqrt());
+            .max(gdot * self.d.state.d50 * (rho / p.max(0.05 * p0)).sqrt());
         // γ̇ = ε̇y − ε̇x = 2Vy/b + 2Vx/a with Vx = (b/a)Vy (constant area).
         let vy = gdot / (2.0 / b + 2.0 * b / (a * a));
         let dt = self.sim.dt();
-        let s = self.state.direction;
+        let s = self.d.state.direction;
         // Side walls: exactly the speed that keeps the area at A0 after this step.
         let b_next = b - 2.0 * s * vy * dt;
-        let vx_out = (self.state.area0 / b_next - a) / (2.0 * dt);
+        let vx_out = (self.d.state.area0 / b_next - a) / (2.0 * dt);
         if let Some(w) = self.sim.walls_mut() {
             w.drive = [
                 WallDrive::Velocity(-vx_out),
@@ -687,10 +685,10 @@ impl Run {
                 WallDrive::Velocity(s * vy),
             ];
         }
-        let before = self.total_steps() / self.record_every;
+        let before = self.total_steps() / self.d.record_every;
         self.sim.run(1)?;
-        self.state.steps += 1;
-        if self.total_steps() / self.record_every > before {
+        self.d.state.steps += 1;
+        if self.total_steps() / self.d.record_every > before {
             self.record();
         }
         let st = measure::wall_stresses(&self.sim).unwrap_or([0.0; 4]);
@@ -700,7 +698,7 @@ impl Run {
             .walls()
             .map(|w| (w.width(), w.height()))
             .expect("walls");
-        let gamma = (1.0 - b / self.reference.1) - (1.0 - a / self.reference.0);
+        let gamma = (1.0 - b / self.d.reference.1) - (1.0 - a / self.d.reference.0);
         if (p0 - p) / p0 >= ru_limit {
             self.end_cyclic("R_u");
             return Ok(true);
@@ -714,14 +712,14 @@ impl Run {
 
     fn end_cyclic(&mut self, criterion: &str) {
         let l = Liquefaction {
-            csr: self.state.csr,
-            p0: self.p0,
-            e0: self.state.e0,
+            csr: self.d.state.csr,
+            p0: self.d.p0,
+            e0: self.d.state.e0,
             cycles: self.cycles(),
             criterion: criterion.to_string(),
-            inertial_max: self.state.inertial_max,
+            inertial_max: self.d.state.inertial_max,
         };
-        self.events.push(match criterion {
+        self.d.events.push(match criterion {
             "none" => format!(
                 "step {}: no liquefaction in {} cycles at CSR {:.3}",
                 self.total_steps(),
@@ -735,7 +733,7 @@ impl Run {
                 l.csr
             ),
         });
-        self.liquefaction = Some(l);
+        self.d.liquefaction = Some(l);
     }
 
     fn not_reached(&self, target: Real, max_steps: u64) -> String {
@@ -751,13 +749,13 @@ impl Run {
         match *stage {
             StageSpec::Pluviate { damping, .. } => {
                 let mut scene = self.sim.scene_now();
-                self.state.damping = scene.params.local_damping;
+                self.d.state.damping = scene.params.local_damping;
                 scene.params.local_damping = damping;
                 scene.params.gravity = Vec2::new(0.0, -9.81);
                 self.replace(scene)?;
             }
             StageSpec::Grow { from, .. } => {
-                self.state.scale = from;
+                self.d.state.scale = from;
                 let scene = self.rescaled(from);
                 self.replace(scene)?;
             }
@@ -780,8 +778,8 @@ impl Run {
                 scene.grains = convert(
                     &circles,
                     self.material.as_ref(),
-                    self.orientation,
-                    self.seed ^ self.current as u64,
+                    self.d.orientation,
+                    self.d.seed ^ self.d.current as u64,
                 );
                 self.replace(scene)?;
             }
@@ -796,19 +794,19 @@ impl Run {
                 max_speed,
                 ..
             } => {
-                self.state.target = if increment > 0.0 {
+                self.d.state.target = if increment > 0.0 {
                     increment.min(p0)
                 } else {
                     p0
                 };
-                self.set_servo(self.state.target, max_speed);
+                self.set_servo(self.d.state.target, max_speed);
             }
             StageSpec::Compact { p0, max_speed, .. } => {
-                self.state.target = p0;
+                self.d.state.target = p0;
                 self.set_servo(p0, max_speed);
             }
             StageSpec::Cyclic { csr, .. } => {
-                if self.p0 <= 0.0 {
+                if self.d.p0 <= 0.0 {
                     return Err(stage_err(
                         stage,
                         "needs a consolidated sample: put a consolidate or compact stage before it",
@@ -817,9 +815,9 @@ impl Run {
                 let Some(w) = self.sim.walls() else {
                     return Err(stage_err(stage, "needs walls"));
                 };
-                self.state.area0 = w.area();
-                self.state.direction = 1.0;
-                self.state.csr = self.pending_csr.take().unwrap_or(csr);
+                self.d.state.area0 = w.area();
+                self.d.state.direction = 1.0;
+                self.d.state.csr = self.d.pending_csr.take().unwrap_or(csr);
                 let d: Vec<Real> = self
                     .sim
                     .grains()
@@ -827,8 +825,8 @@ impl Run {
                     .iter()
                     .map(|a| 2.0 * (a / std::f64::consts::PI).sqrt())
                     .collect();
-                self.state.d50 = crate::prep::psd::area_quantile(&d, 0.5);
-                self.state.e0 = measure::void_ratio(&self.sim).unwrap_or(Real::NAN);
+                self.d.state.d50 = crate::prep::psd::area_quantile(&d, 0.5);
+                self.d.state.e0 = measure::void_ratio(&self.sim).unwrap_or(Real::NAN);
             }
             StageSpec::Strain { rate_x, rate_y, .. } => {
                 if let Some(w) = self.sim.walls_mut() {
@@ -853,7 +851,7 @@ impl Run {
         scene.grains.retain(|g| g.pos.y <= height);
         if scene.grains.is_empty() {
             return Err(stage_err(
-                &self.stages[self.current],
+                &self.d.stages[self.d.current],
                 "no grain settled below the sample height",
             ));
         }
@@ -871,8 +869,8 @@ impl Run {
             w.speed = [0.0; 4];
         }
         scene.params.gravity = Vec2::zeros();
-        scene.params.local_damping = self.state.damping;
-        self.events.push(format!(
+        scene.params.local_damping = self.d.state.damping;
+        self.d.events.push(format!(
             "step {}: settled; kept {} of {} grains below {:.3} mm; top wall at {:.3} mm",
             self.total_steps(),
             scene.grains.len(),
@@ -885,49 +883,33 @@ impl Run {
 
     fn finish_stage(&mut self) {
         self.record();
-        let stage = &self.stages[self.current];
+        let stage = &self.d.stages[self.d.current];
         let s = measure::wall_stresses(&self.sim).unwrap_or([0.0; 4]);
-        self.results.push(StageResult {
+        self.d.results.push(StageResult {
             stage: stage.name().to_string(),
-            steps: self.state.steps,
-            wall_s: self.state.wall_s,
+            steps: self.d.state.steps,
+            wall_s: self.d.state.wall_s,
             e: measure::void_ratio(&self.sim).unwrap_or(Real::NAN),
             z: measure::coordination(&self.sim).z,
             p: s.iter().sum::<Real>() / 4.0,
-            cycles: self.state.cycles,
+            cycles: self.d.state.cycles,
             grains: self.sim.grains().len(),
         });
-        self.events.push(format!(
+        self.d.events.push(format!(
             "step {}: stage {} ({}) done",
             self.total_steps(),
-            self.current + 1,
+            self.d.current + 1,
             stage.name()
         ));
-        self.current += 1;
-        self.state = StageState::default();
+        self.d.current += 1;
+        self.d.state = StageState::default();
     }
 
     /// A checkpoint of the whole run.
     pub fn checkpoint(&self) -> RunCheckpoint {
         RunCheckpoint {
             sim: self.sim.checkpoint(),
-            stages: self.stages.clone(),
-            current: self.current,
-            state: self.state.clone(),
-            history: self.history.clone(),
-            record_every: self.record_every,
-            clock_steps: self.clock_steps,
-            clock_time: self.clock_time,
-            p0: self.p0,
-            reference: self.reference,
-            results: self.results.clone(),
-            events: self.events.clone(),
-            by_hand: self.by_hand,
-            paused: self.paused,
-            orientation: self.orientation,
-            seed: self.seed,
-            pending_csr: self.pending_csr,
-            liquefaction: self.liquefaction.clone(),
+            data: self.d.clone(),
         }
     }
 
@@ -935,24 +917,8 @@ impl Run {
     pub fn restore(c: RunCheckpoint, material: Option<MaterialFile>) -> Result<Run, InputError> {
         Ok(Run {
             sim: Simulation::restore(c.sim)?,
-            stages: c.stages,
-            current: c.current,
-            state: c.state,
-            history: c.history,
-            record_every: c.record_every,
-            clock_steps: c.clock_steps,
-            clock_time: c.clock_time,
-            p0: c.p0,
-            reference: c.reference,
-            results: c.results,
-            events: c.events,
-            by_hand: c.by_hand,
-            paused: c.paused,
             material,
-            orientation: c.orientation,
-            seed: c.seed,
-            pending_csr: c.pending_csr,
-            liquefaction: c.liquefaction,
+            d: c.data,
         })
     }
 }
