@@ -368,7 +368,8 @@ impl Simulation {
         self.rebuilds += 1;
     }
 
-    /// Returns whether some pair overlaps by more than a disk radius.
+    /// Returns whether some pair overlaps by more than its limit (the larger
+    /// equivalent grain radius).
     fn compute_contacts(&mut self) -> bool {
         let law = LawParams {
             kn: self.params.kn,
@@ -447,7 +448,7 @@ impl Simulation {
 
     /// Phase 2 of the step, per block: boundary loads, wall contacts,
     /// leapfrog and disk placement. `deep` says whether compute_contacts
-    /// found an overlap deeper than a disk radius.
+    /// found an overlap deeper than a grain radius.
     fn integrate(&mut self, deep: bool) -> Result<(), SimError> {
         let (mut loads, mut wall_forces) = self.contacts.take_outputs();
         let ctx = BlockCtx {
