@@ -139,45 +139,36 @@ impl Simulation {
             );
             let (sin, cos) = spec.theta.sin_cos();
             let pos = spec.pos + rotate(cos, sin, mp.centroid);
-            grains.state.push(GrainState {
+            let state = GrainState {
                 pos,
                 vel: spec.vel,
                 theta: spec.theta,
                 omega: spec.omega,
                 cos,
                 sin,
-            });
-            grains.mass.push(mp.mass);
-            grains.inertia.push(mp.inertia);
-            grains
-                .inv_mass
-                .push(if spec.kinematic { 0.0 } else { 1.0 / mp.mass });
-            grains.inv_inertia.push(if spec.kinematic {
-                0.0
-            } else {
-                1.0 / mp.inertia
-            });
-            grains.area.push(area);
-            grains.kinematic.push(spec.kinematic);
-            for (d, m) in spec.disks.iter().zip(clump::paper_disk_masses(
-                &spec.disks,
-                params.density,
-                params.thickness,
+            };
+            let fixed = CheckpointGrain {
+                disks: spec
+                    .disks
+                    .iter()
+                    .map(|d| DiskShape {
+                        offset: d.offset - mp.centroid,
+                        radius: d.radius,
+                    })
+                    .collect(),
+                mass: mp.mass,
+                inertia: mp.inertia,
                 area,
-            )) {
-                disks.grain.push(g as u32);
-                disks.offset.push(d.offset - mp.centroid);
-                disks.paper_mass.push(m);
-                disks.radius.push(d.radius);
-                disks
-                    .grain_radius
-                    .push((area / std::f64::consts::PI).sqrt().max(d.radius));
-                disks.kin.push(DiskKin {
-                    r: d.radius,
-                    ..Default::default()
-                });
-            }
-            grains.disk_start.push(disks.len() as u32);
+                kinematic: spec.kinematic,
+                paper_mass: clump::paper_disk_masses(
+                    &spec.disks,
+                    params.density,
+                    params.thickness,
+                    area,
+                )
+                .collect(),
+            };
+            push_grain(&mut grains, &mut disks, &fixed, state);
         }
         if let Some(w) = &walls {
             Walls::new(w.pos)?;
@@ -788,33 +779,7 @@ impl Simulation {
                 .states
                 .get(k)
                 .ok_or_else(|| InputError::Scene("checkpoint: grain states missing".into()))?;
-            grains.state.push(*s);
-            grains.mass.push(spec.mass);
-            grains.inertia.push(spec.inertia);
-            grains
-                .inv_mass
-                .push(if spec.kinematic { 0.0 } else { 1.0 / spec.mass });
-            grains.inv_inertia.push(if spec.kinematic {
-                0.0
-            } else {
-                1.0 / spec.inertia
-            });
-            grains.area.push(spec.area);
-            grains.kinematic.push(spec.kinematic);
-            for (dk, m) in spec.disks.iter().zip(&spec.paper_mass) {
-                disks.grain.push(k as u32);
-                disks.offset.push(dk.offset);
-                disks.paper_mass.push(*m);
-                disks.radius.push(dk.radius);
-                disks
-                    .grain_radius
-                    .push((spec.area / std::f64::consts::PI).sqrt().max(dk.radius));
-                disks.kin.push(DiskKin {
-                    r: dk.radius,
-                    ..Default::default()
-                });
-            }
-            grains.disk_start.push(disks.len() as u32);
+            push_grain(&mut grains, &mut disks, spec, *s);
         }
         if c.build_pos.len() != disks.len() {
             return Err(InputError::Scene("checkpoint: disk count mismatch".into()));
@@ -950,6 +915,36 @@ impl Simulation {
             + self.fresh_pairs.capacity() * size_of::<Pair>()
             + self.fresh_walls.capacity() * size_of::<WallCandidate>()
     }
+}
+
+/// Appends a grain (state and fixed part, disk offsets about its centre of
+/// mass) and its disks.
+fn push_grain(grains: &mut Grains, disks: &mut Disks, g: &CheckpointGrain, state: GrainState) {
+    let k = grains.len() as u32;
+    grains.state.push(state);
+    grains.mass.push(g.mass);
+    grains.inertia.push(g.inertia);
+    grains
+        .inv_mass
+        .push(if g.kinematic { 0.0 } else { 1.0 / g.mass });
+    grains
+        .inv_inertia
+        .push(if g.kinematic { 0.0 } else { 1.0 / g.inertia });
+    grains.area.push(g.area);
+    grains.kinematic.push(g.kinematic);
+    let r_grain = (g.area / std::f64::consts::PI).sqrt();
+    for (d, m) in g.disks.iter().zip(&g.paper_mass) {
+        disks.grain.push(k);
+        disks.offset.push(d.offset);
+        disks.paper_mass.push(*m);
+        disks.radius.push(d.radius);
+        disks.grain_radius.push(r_grain.max(d.radius));
+        disks.kin.push(DiskKin {
+            r: d.radius,
+            ..Default::default()
+        });
+    }
+    grains.disk_start.push(disks.len() as u32);
 }
 
 /// A rayon pool for `threads` > 1 (none for one thread).

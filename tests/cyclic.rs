@@ -56,7 +56,11 @@ fn constant_area_reversals_at_tau_cyc_and_half_cycles() {
         let area = (1.0 - h.eps_x) * (1.0 - h.eps_y);
         assert!((area - 1.0).abs() < 1e-6, "area drift {:.2e}", area - 1.0);
     }
-    if l.criterion == "none" {
+    assert_eq!(
+        l.criterion, "none",
+        "a dense, frictional sample carries CSR 0.05 for 2 cycles"
+    );
+    {
         assert_eq!(l.cycles, 2.0, "stopped at the cycle limit");
         // Reversal rows: each half cycle reached the peak of its sign.
         let tau = 0.05 * 40e3;
@@ -116,11 +120,15 @@ fn csr_change_applies_at_the_next_reversal() {
     }
     r.set_csr(0.08);
     assert_eq!(r.pending_csr(), Some(0.08));
-    while r.cycles() < 1.0 && r.liquefaction().is_none() {
+    while r.cycles() < 1.0 {
+        assert!(
+            r.liquefaction().is_none(),
+            "the sample carries CSR 0.05 to the second reversal"
+        );
         assert_eq!(r.csr(), 0.05, "pending until the next reversal");
         r.advance(1).unwrap();
     }
-    if r.liquefaction().is_none() {
+    {
         assert_eq!(r.csr(), 0.08, "in force from the next reversal");
         assert!(
             r.history().iter().any(|h| h.csr == 0.08),
