@@ -7,14 +7,17 @@ use std::path::PathBuf;
 #[derive(Debug, Parser)]
 #[command(name = "grainlab", version, about)]
 pub struct Cli {
-    /// What to do.
+    /// What to do (nothing: the console on the default preset).
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
 }
 
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// The lab console: the run live in the terminal, driven from the
+    /// keyboard (`?` lists the keys).
+    Ui(UiArgs),
     /// Time the engine on a packing file (SPEC §8), in the scene of
     /// shared/data/README.md, to compare with LAMMPS and YADE.
     Bench {
@@ -175,4 +178,37 @@ pub enum SweepCommand {
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
     },
+}
+
+/// `grainlab ui [PRESET]`.
+#[derive(Debug, Default, clap::Args)]
+pub struct UiArgs {
+    /// A preset file or a built-in preset's name (default: daytona_beach_cyclic).
+    pub preset: Option<PathBuf>,
+    /// Most redraws per second (lower it over slow links).
+    #[arg(long, default_value_t = 15.0, value_parser = parse_fps)]
+    pub fps: f64,
+    /// Where `s` saves snapshots.
+    #[arg(long, default_value = "grainlab-snapshots")]
+    pub save_dir: PathBuf,
+    /// Show force chains from the start.
+    #[arg(long)]
+    pub chains: bool,
+    /// Shape library directory.
+    #[arg(long)]
+    pub library: Option<PathBuf>,
+    /// Run headless beside the console for this many seconds each and print
+    /// steps/s with and without it, and the bytes written per second at
+    /// 120×40 (no terminal needed).
+    #[arg(long, value_name = "SECONDS")]
+    pub bench: Option<f64>,
+}
+
+fn parse_fps(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|e| format!("{e}"))?;
+    if (0.5..=120.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} is outside 0.5..=120 frames per second"))
+    }
 }

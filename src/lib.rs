@@ -31,6 +31,7 @@ pub mod error;
 pub mod geometry;
 pub mod integrate;
 pub mod io;
+pub mod live;
 pub mod math;
 pub mod measure;
 pub mod model;
@@ -42,6 +43,7 @@ pub mod shapes;
 pub mod sim;
 pub mod sweep;
 pub mod timestep;
+pub mod ui;
 
 pub use error::{InputError, SimError};
 pub use math::{Real, Vec2};

@@ -3,6 +3,7 @@
 
 mod cli;
 mod commands;
+mod console;
 
 use clap::Parser;
 use commands::Fail;
@@ -10,7 +11,13 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();
-    let result = match args.command {
+    let command = args.command.unwrap_or(cli::Command::Ui(cli::UiArgs {
+        fps: 15.0,
+        save_dir: "grainlab-snapshots".into(),
+        ..cli::UiArgs::default()
+    }));
+    let result = match command {
+        cli::Command::Ui(a) => console::ui(a),
         cli::Command::Bench {
             packing,
             steps,

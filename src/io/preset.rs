@@ -291,7 +291,79 @@ fn line_of(text: &str, table: &str, key: &str) -> Option<usize> {
     None
 }
 
+/// The presets compiled into the binary, by name: everything in
+/// `presets/` that needs no other file.
+pub const BUILTIN: &[(&str, &str)] = &[
+    (
+        "daytona_beach_cyclic",
+        include_str!("../../presets/daytona_beach_cyclic.toml"),
+    ),
+    (
+        "teaching_consolidation",
+        include_str!("../../presets/teaching_consolidation.toml"),
+    ),
+    (
+        "glass_beads_pluviation",
+        include_str!("../../presets/glass_beads_pluviation.toml"),
+    ),
+    (
+        "glass_beads_compaction",
+        include_str!("../../presets/glass_beads_compaction.toml"),
+    ),
+    (
+        "ottawa_rounded_pluviation",
+        include_str!("../../presets/ottawa_rounded_pluviation.toml"),
+    ),
+    (
+        "ottawa_rounded_compaction",
+        include_str!("../../presets/ottawa_rounded_compaction.toml"),
+    ),
+    (
+        "daytona_beach_pluviation",
+        include_str!("../../presets/daytona_beach_pluviation.toml"),
+    ),
+    (
+        "daytona_beach_compaction",
+        include_str!("../../presets/daytona_beach_compaction.toml"),
+    ),
+    (
+        "ottawa_angular_pluviation",
+        include_str!("../../presets/ottawa_angular_pluviation.toml"),
+    ),
+    (
+        "ottawa_angular_compaction",
+        include_str!("../../presets/ottawa_angular_compaction.toml"),
+    ),
+];
+
+/// The console's preset when none is named.
+pub const DEFAULT_PRESET: &str = "daytona_beach_cyclic";
+
 impl Preset {
+    /// A preset file, or else a built-in preset by name (`presets/NAME.toml`
+    /// names it too). Returns it with the directory that resolves its files.
+    pub fn open(arg: &Path) -> Result<(Preset, PathBuf), InputError> {
+        if arg.exists() {
+            let dir = arg.parent().unwrap_or(Path::new(".")).to_path_buf();
+            return Ok((Preset::read(arg)?, dir));
+        }
+        let name = arg.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
+        match BUILTIN.iter().find(|(n, _)| *n == name) {
+            Some((n, text)) => Ok((
+                Preset::parse(text, &PathBuf::from(format!("presets/{n}.toml (built in)")))?,
+                PathBuf::from("presets"),
+            )),
+            None => Err(InputError::File {
+                path: arg.to_path_buf(),
+                line: None,
+                message: format!(
+                    "no such file, nor a built-in preset (built in: {})",
+                    BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")
+                ),
+            }),
+        }
+    }
+
     /// Reads and checks a preset file.
     pub fn read(path: &Path) -> Result<Preset, InputError> {
         let text = std::fs::read_to_string(path).map_err(|e| InputError::File {

@@ -311,6 +311,134 @@ impl Run {
         p.clamp(0.0, 1.0)
     }
 
+    /// Queues undrained cyclic shear with `spec` (a `cyclic` stage): it
+    /// starts as soon as the sample is consolidated. The stages between the
+    /// consolidation (or the current stage, if consolidation is over) and
+    /// the end are dropped. Returns what was done, in words.
+    pub fn queue_cycling(&mut self, spec: StageSpec) -> Result<String, String> {
+        if !matches!(spec, StageSpec::Cyclic { .. }) {
+            return Err(format!("a {} stage is not cyclic shear", spec.name()));
+        }
+        let is_cyclic = |s: &StageSpec| matches!(s, StageSpec::Cyclic { .. });
+        if self.d.stages.get(self.d.current).is_some_and(is_cyclic) {
+            return Err("already cycling".into());
+        }
+        if self.d.liquefaction.is_some() {
+            return Err("this sample has been cycled: start a new one (p or c)".into());
+        }
+        let consolidation =
+            self.d.stages.iter().rposition(|s| {
+                matches!(s, StageSpec::Consolidate { .. } | StageSpec::Compact { .. })
+            });
+        let Some(k) = consolidation else {
+            return Err("the run has no consolidation stage to cycle after".into());
+        };
+        let keep = if self.d.current <= k {
+            k + 1
+        } else {
+            (self.d.current + 1).min(self.d.stages.len())
+        };
+        self.d.stages.truncate(keep);
+        self.d.stages.push(spec);
+        Ok(if self.d.current + 1 == self.d.stages.len() {
+            "undrained cycling starts now".into()
+        } else {
+            format!(
+                "undrained cycling queued after stage {} ({})",
+                self.d.stages.len() - 1,
+                self.d.stages[self.d.stages.len() - 2].name()
+            )
+        })
+    }
+
+    /// What the run will do next, in words, for people stepping through
+    /// it by hand.
+    pub fn plan(&self) -> String {
+        let Some(stage) = self.d.stages.get(self.d.current) else {
+            return "finished: start a new sample (p, c) or cycle it (u)".into();
+        };
+        let now = self.describe(stage);
+        let next = self.d.stages[self.d.current + 1..]
+            .iter()
+            .find(|s| matches!(s, StageSpec::Consolidate { .. }));
+        match next {
+            Some(c) => format!("{now}; {}", self.describe(c)),
+            None => now,
+        }
+    }
+
+    fn describe(&self, stage: &StageSpec) -> String {
+        let current = std::ptr::eq(stage, &self.d.stages[self.d.current]);
+        let kpa = |x: Real| x / 1e3;
+        match *stage {
+            StageSpec::Consolidate {
+                p0,
+                increment,
+                tolerance,
+                ubf,
+                ..
+            } if current && self.d.paused => format!(
+                "next increment: servo walls from {:.0} to {:.0} kPa of {:.0}, held until \
+                 within {:.1} % and UBF < {:.0e} (press i)",
+                kpa(self.d.state.target - increment),
+                kpa(self.d.state.target),
+                kpa(p0),
+                tolerance * 100.0,
+                ubf
+            ),
+            StageSpec::Consolidate {
+                p0, increment, ..
+            } if current && self.d.state.started => format!(
+                "consolidating: walls servo to {:.0} kPa, in steps of {:.0} kPa up to {:.0} kPa",
+                kpa(self.d.state.target),
+                kpa(if increment > 0.0 { increment } else { p0 }),
+                kpa(p0)
+            ),
+            StageSpec::Consolidate { p0, increment, .. } => format!(
+                "then: consolidation to {:.0} kPa{}",
+                kpa(p0),
+                if increment > 0.0 {
+                    format!(
+                        " in {:.0} kPa increments{}",
+                        kpa(increment),
+                        if self.d.by_hand { ", each started by hand (i)" } else { "" }
+                    )
+                } else {
+                    String::new()
+                }
+            ),
+            StageSpec::Pluviate { ubf, .. } => format!(
+                "pluviation: grains fall under gravity until the unbalanced force is below {ubf:.0e}"
+            ),
+            StageSpec::Grow { from, steps, .. } => {
+                format!("growing grains from {:.0} % to full size in {steps} steps", from * 100.0)
+            }
+            StageSpec::Convert => "converting circles to the material's grain shapes".into(),
+            StageSpec::Relax { ubf, .. } => {
+                format!("relaxing between fixed walls until the unbalanced force is below {ubf:.0e}")
+            }
+            StageSpec::Compact {
+                p0, target_e, max_cycles, ..
+            } => format!(
+                "static compaction at {:.0} kPa, unload/reload towards e = {target_e} ({} of {max_cycles} cycles)",
+                kpa(p0),
+                self.d.state.cycles
+            ),
+            StageSpec::Strain { strain, .. } => {
+                format!("straining the box to {:.1} %", strain * 100.0)
+            }
+            StageSpec::Cyclic {
+                ru_limit,
+                strain_limit,
+                ..
+            } => format!(
+                "undrained cyclic shear at CSR {:.3} until R_u >= {ru_limit} or |gamma| > {:.0} %",
+                self.d.state.csr,
+                strain_limit * 100.0
+            ),
+        }
+    }
+
     /// Applies the next consolidation increment after a pause by hand.
     pub fn next_increment(&mut self) {
         self.d.paused = false;
@@ -370,6 +498,26 @@ impl Run {
                 s => return Ok(s),
             }
         }
+    }
+
+    /// A history row measured now (not recorded).
+    pub fn measure_now(&self) -> HistoryRow {
+        let name = self
+            .d
+            .stages
+            .get(self.d.current)
+            .map_or("done", |s| s.name());
+        let mut row = HistoryRow::measure(
+            &self.sim,
+            self.total_steps(),
+            self.total_time(),
+            name,
+            self.cycles(),
+            self.d.reference,
+            self.d.p0,
+        );
+        row.csr = self.d.state.csr;
+        row
     }
 
     fn record(&mut self) {

@@ -1,0 +1,155 @@
+//! `grainlab ui`: the lab console on a preset, and `--bench`, which
+//! measures what the console costs the physics and the link.
+
+use crate::cli::UiArgs;
+use crate::commands::Fail;
+use grainlab::io::preset::{Preset, DEFAULT_PRESET};
+use grainlab::live::{self, WorkerConfig};
+use grainlab::protocol::{Run, StageSpec};
+use grainlab::shapes::library;
+use grainlab::ui::console::{self, Counting};
+use grainlab::ui::{theme, App};
+use ratatui::backend::CrosstermBackend;
+use ratatui::layout::Rect;
+use ratatui::{Terminal, TerminalOptions, Viewport};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// `grainlab ui`.
+pub fn ui(a: UiArgs) -> Result<(), Fail> {
+    let arg = a.preset.unwrap_or_else(|| PathBuf::from(DEFAULT_PRESET));
+    let (preset, preset_dir) = Preset::open(&arg)?;
+    let lib = library::library_dir(a.library.as_deref());
+    // Consolidation by hand opens paused, so the class sees the first step.
+    let paused = preset.consolidation.by_hand;
+    let cfg = WorkerConfig {
+        preset,
+        library: lib,
+        preset_dir,
+        fps: a.fps,
+        save_dir: a.save_dir,
+        paused,
+        chains: a.chains,
+    };
+    if let Some(seconds) = a.bench {
+        return bench(cfg, seconds);
+    }
+    // Build once here, so a preset that cannot be built is a plain error
+    // (exit code 2) before the screen changes.
+    let run = cfg.preset.build(&cfg.library, &cfg.preset_dir)?;
+    let color = !theme::no_color_env();
+    let r = console::run_on(cfg, Some(run), a.fps, color).map_err(Fail::Run)?;
+    eprintln!(
+        "grainlab console: {:.1} s, {} frames, {:.1} KB/s to the terminal; physics {:.0} steps/s over {} steps",
+        r.seconds,
+        r.frames,
+        r.bytes_per_s() / 1e3,
+        r.steps_per_s,
+        r.steps
+    );
+    Ok(())
+}
+
+/// Runs the preset headless until it cycles (or ends), then `seconds` each
+/// headless, with the console at 120×40, and with the console showing
+/// force chains, from that same state.
+fn bench(mut cfg: WorkerConfig, seconds: f64) -> Result<(), Fail> {
+    // Held in cycling past the liquefaction criteria, so that every
+    // measurement window is spent cycling.
+    for s in cfg.preset.stages.iter_mut() {
+        if let StageSpec::Cyclic {
+            max_cycles,
+            ru_limit,
+            strain_limit,
+            ..
+        } = s
+        {
+            (*max_cycles, *ru_limit, *strain_limit) = (1e5, 1.0, 0.99);
+        }
+    }
+    if !cfg
+        .preset
+        .stages
+        .iter()
+        .any(|s| matches!(s, StageSpec::Cyclic { .. }))
+    {
+        return Err(Fail::Input(format!(
+            "{}: --bench needs a preset with a cyclic stage",
+            cfg.preset.name
+        )));
+    }
+    let build = || cfg.preset.build(&cfg.library, &cfg.preset_dir);
+    let mut run = build()?;
+    let t0 = Instant::now();
+    while !matches!(
+        run.stages().get(run.current()),
+        Some(StageSpec::Cyclic { .. }) | None
+    ) {
+        run.advance(10_000).map_err(|e| Fail::Run(e.to_string()))?;
+    }
+    let start = run.checkpoint();
+    let cycling = run.current() < run.stages().len();
+    println!(
+        "{}: {} grains, {} at step {} after {:.1} s",
+        cfg.preset.name,
+        run.sim().grains().len(),
+        if cycling { "cycling" } else { "finished" },
+        run.total_steps(),
+        t0.elapsed().as_secs_f64()
+    );
+    let material = cfg.preset.material(&cfg.library)?;
+    let restore = || Run::restore(start.clone(), material.clone());
+    // Headless.
+    let mut run = restore()?;
+    let (t, s0) = (Instant::now(), run.total_steps());
+    while t.elapsed().as_secs_f64() < seconds {
+        match run.advance(1000).map_err(|e| Fail::Run(e.to_string()))? {
+            grainlab::protocol::Status::Running => {}
+            _ => break,
+        }
+    }
+    let headless = (run.total_steps() - s0) as f64 / t.elapsed().as_secs_f64();
+    println!("headless:               {headless:>10.0} steps/s");
+    for chains in [false, true] {
+        let run = restore()?;
+        let mut c = cfg.clone();
+        c.chains = chains;
+        c.paused = false;
+        let handle = live::spawn_on(c, Some(run));
+        let out = Counting::new(std::io::sink());
+        let bytes = out.bytes.clone();
+        let mut terminal = Terminal::with_options(
+            CrosstermBackend::new(out),
+            TerminalOptions {
+                viewport: Viewport::Fixed(Rect::new(0, 0, 120, 40)),
+            },
+        )
+        .map_err(|e| Fail::Run(e.to_string()))?;
+        let mut app = App::new(true, chains);
+        let t = Instant::now();
+        let frames = console::frame_loop(
+            &mut terminal,
+            &handle,
+            &mut app,
+            cfg.fps,
+            Some(t + Duration::from_secs_f64(seconds)),
+            |wait| {
+                std::thread::sleep(wait);
+                Ok(None)
+            },
+        )
+        .map_err(|e| Fail::Run(e.to_string()))?;
+        let secs = t.elapsed().as_secs_f64();
+        let stats = handle.finish().map_err(Fail::Run)?;
+        let b = bytes.load(std::sync::atomic::Ordering::Relaxed) as f64 / secs;
+        println!(
+            "console{}: {:>10.0} steps/s ({:.1} % of headless), {frames} frames at {} fps, {:.1} KB/s",
+            if chains { " + chains" } else { "         " },
+            stats.steps_per_s(),
+            100.0 * stats.steps_per_s() / headless,
+            cfg.fps,
+            b / 1e3
+        );
+    }
+    Ok(())
+}

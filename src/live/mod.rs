@@ -1,0 +1,13 @@
+//! The live session behind the console: a worker thread that owns the run
+//! and answers [`Command`]s, and the [`Snapshot`]s it streams back over a
+//! latest-wins channel. Nothing here knows about terminals; the console
+//! (`crate::ui`) only renders snapshots and sends commands.
+
+pub mod command;
+pub mod latest;
+pub mod snapshot;
+pub mod worker;
+
+pub use command::{Command, Preparation};
+pub use snapshot::{Chain, Event, EventKind, Phase, Shapes, Snapshot, Status};
+pub use worker::{spawn, spawn_on, WorkerConfig, WorkerHandle, WorkerStats};

@@ -1,0 +1,98 @@
+//! The status panel: material, stage and its progress, what comes next,
+//! e, Z, p', q, R_u, cycle N, CSR (and a pending change), dt, steps/s,
+//! simulated time, and whether the physics is paused.
+
+use super::app::App;
+use super::theme::Theme;
+use crate::live::Phase;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Borders, Paragraph, Wrap};
+use ratatui::Frame;
+
+/// A number of steps per second, short.
+pub fn rate(x: f64) -> String {
+    if x >= 1e6 {
+        format!("{:.2}M", x / 1e6)
+    } else if x >= 1e3 {
+        format!("{:.1}k", x / 1e3)
+    } else {
+        format!("{x:.0}")
+    }
+}
+
+/// A time in engineering units.
+pub fn time(t: f64) -> String {
+    if t >= 1.0 {
+        format!("{t:.3} s")
+    } else if t >= 1e-3 {
+        format!("{:.3} ms", t * 1e3)
+    } else {
+        format!("{:.2} µs", t * 1e6)
+    }
+}
+
+/// Draws the panel into `area`.
+pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    let st = &app.status;
+    let (phase, phase_style) = match (st.phase, app.worker_gone.is_some()) {
+        (_, true) => ("■ STOPPED", theme.alarm()),
+        (Phase::Running, _) => ("▶ running", theme.ok()),
+        (Phase::Paused, _) => ("⏸ PAUSED", theme.accent()),
+        (Phase::WaitingForIncrement, _) => {
+            ("⏸ WAITING: i applies the next increment", theme.accent())
+        }
+        (Phase::Finished, _) => ("■ finished", theme.ok()),
+        (Phase::Failed, _) => ("✖ FAILED (see log)", theme.alarm()),
+    };
+    let kv = |k: &str, v: String| {
+        vec![
+            Span::styled(format!("{k} "), theme.dim()),
+            Span::styled(format!("{v}  "), theme.text()),
+        ]
+    };
+    let pct = (st.progress * 100.0).round();
+    let mut l1 = vec![Span::styled(format!("{phase}  "), phase_style)];
+    l1.extend(kv(
+        "stage",
+        format!("{}/{} {} {pct:.0} %", st.stage_index, st.stages, st.stage),
+    ));
+    let mut l2 = Vec::new();
+    l2.extend(kv("e", format!("{:.4}", st.e)));
+    l2.extend(kv("Z", format!("{:.2}", st.z)));
+    l2.extend(kv("p'", format!("{:.1} kPa", st.p / 1e3)));
+    l2.extend(kv("q", format!("{:.1} kPa", st.q / 1e3)));
+    l2.extend(kv("R_u", format!("{:.3}", st.r_u)));
+    let mut l3 = Vec::new();
+    l3.extend(kv("N", format!("{:.1}", st.cycle)));
+    l3.push(Span::styled("CSR ", theme.dim()));
+    l3.push(Span::styled(format!("{:.3}", st.csr), theme.text()));
+    if let Some(p) = st.pending_csr {
+        l3.push(Span::styled(format!(" → {p:.3} pending"), theme.accent()));
+    }
+    l3.push(Span::raw("  "));
+    l3.extend(kv("gamma", format!("{:.2} %", st.gamma * 100.0)));
+    let mut l4 = Vec::new();
+    l4.extend(kv("dt", format!("{:.2e} s", st.dt)));
+    l4.extend(kv("steps/s", rate(st.steps_per_s)));
+    l4.extend(kv("t", time(st.time)));
+    l4.extend(kv("step", st.steps.to_string()));
+    let lines = vec![
+        Line::from(l1),
+        Line::from(l2),
+        Line::from(l3),
+        Line::from(l4),
+        Line::from(vec![
+            Span::styled("next ", theme.dim()),
+            Span::styled(st.plan.clone(), theme.text()),
+        ]),
+    ];
+    let title = format!(" {} · {} ", st.material, st.preparation);
+    let p = Paragraph::new(lines).wrap(Wrap { trim: true }).block(
+        Block::default()
+            .borders(Borders::ALL)
+            .title(title)
+            .title_style(theme.title()),
+    );
+    f.render_widget(p, area);
+}

@@ -1,0 +1,133 @@
+//! The stress-path panel: p'–q in kPa (braille), the history so far, the
+//! ±tau_cyc lines while they mean something, and p0' marked. Once cyclic
+//! shear begins it shows that stage's path alone, at its scale.
+
+use super::app::App;
+use super::theme::Theme;
+use crate::math::Real;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+use ratatui::symbols::Marker;
+use ratatui::widgets::{Axis, Block, Borders, Chart, Dataset, GraphType, LegendPosition};
+use ratatui::Frame;
+
+/// Points drawn at most (the path is thinned evenly beyond this).
+const MAX_POINTS: usize = 3000;
+
+/// Draws the panel into `area`.
+pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    let st = &app.status;
+    let kpa = 1e-3;
+    let path = &app.path[app.cyclic_from.unwrap_or(0).min(app.path.len())..];
+    let stride = path.len().div_ceil(MAX_POINTS).max(1);
+    let mut pts: Vec<(f64, f64)> = path
+        .iter()
+        .step_by(stride)
+        .map(|r| (r[0] * kpa, r[1] * kpa))
+        .collect();
+    if let Some(last) = path.last() {
+        pts.push((last[0] * kpa, last[1] * kpa));
+    }
+    let p0 = st.p0 * kpa;
+    let tau = st.csr * p0;
+    let pmax = pts.iter().map(|p| p.0).fold(p0, Real::max).max(st.p * kpa);
+    let qmax = pts
+        .iter()
+        .map(|p| p.1.abs())
+        .fold(1.3 * tau, Real::max)
+        .max(st.q.abs() * kpa);
+    let x_hi = nice(1.1 * pmax.max(1.0));
+    let y_hi = nice(1.15 * qmax.max(1.0));
+    let tau_hi = [(0.0, tau), (x_hi, tau)];
+    let tau_lo = [(0.0, -tau), (x_hi, -tau)];
+    let p0_mark = [(p0, -0.08 * y_hi), (p0, 0.08 * y_hi)];
+    let now = [pts.last().copied().unwrap_or((st.p * kpa, st.q * kpa))];
+    let mut sets = vec![Dataset::default()
+        .name("path")
+        .marker(Marker::Braille)
+        .graph_type(GraphType::Line)
+        .style(Style::default().fg(theme.path()))
+        .data(&pts)];
+    if p0 > 0.0 {
+        sets.push(
+            Dataset::default()
+                .name(format!("±τcyc {tau:.1}"))
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(Style::default().fg(theme.reference()))
+                .data(&tau_hi),
+        );
+        sets.push(
+            Dataset::default()
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(Style::default().fg(theme.reference()))
+                .data(&tau_lo),
+        );
+        sets.push(
+            Dataset::default()
+                .name(format!("p0' {p0:.0}"))
+                .marker(Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(Style::default().fg(theme.reference()))
+                .data(&p0_mark),
+        );
+    }
+    sets.push(
+        Dataset::default()
+            .marker(Marker::Block)
+            .graph_type(GraphType::Scatter)
+            .style(theme.accent())
+            .data(&now),
+    );
+    let chart = Chart::new(sets)
+        .block(
+            Block::default()
+                .borders(Borders::ALL)
+                .title(if app.cyclic_from.is_some() {
+                    " Stress path  q–p' (kPa), cyclic shear "
+                } else {
+                    " Stress path  q–p' (kPa) "
+                })
+                .title_style(theme.title()),
+        )
+        .x_axis(
+            Axis::default()
+                .title("p'")
+                .style(theme.dim())
+                .bounds([0.0, x_hi])
+                .labels([
+                    "0".to_string(),
+                    format!("{:.0}", x_hi / 2.0),
+                    format!("{x_hi:.0}"),
+                ]),
+        )
+        .y_axis(
+            Axis::default()
+                .title("q")
+                .style(theme.dim())
+                .bounds([-y_hi, y_hi])
+                .labels([
+                    format!("{:.0}", -y_hi),
+                    "0".to_string(),
+                    format!("{y_hi:.0}"),
+                ]),
+        )
+        .legend_position(Some(LegendPosition::TopRight))
+        .hidden_legend_constraints((
+            ratatui::layout::Constraint::Ratio(1, 2),
+            ratatui::layout::Constraint::Ratio(1, 2),
+        ));
+    f.render_widget(chart, area);
+}
+
+/// `x` rounded up to 1, 2 or 5 times a power of ten.
+pub fn nice(x: Real) -> Real {
+    let e = 10f64.powf(x.log10().floor());
+    for m in [1.0, 2.0, 5.0, 10.0] {
+        if m * e >= x {
+            return m * e;
+        }
+    }
+    10.0 * e
+}

@@ -1,0 +1,140 @@
+//! Contract: the real binary in a real terminal. In tmux at 120×40,
+//! `grainlab` with no arguments opens the console on the default preset;
+//! it runs, pauses, takes a CSR change, starts cycling, shows force chains
+//! and the help, quits on `q`, puts the terminal back, and reports the
+//! bytes it wrote and the physics speed. `.ci/run` installs tmux.
+
+use std::path::Path;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+struct Tmux {
+    socket: String,
+}
+
+impl Tmux {
+    fn cmd(&self, args: &[&str]) -> String {
+        let out = Command::new("tmux")
+            .args(["-L", &self.socket])
+            .args(args)
+            .output()
+            .expect("tmux runs (apt-get install tmux; .ci/run installs it)");
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+    fn screen(&self) -> String {
+        self.cmd(&["capture-pane", "-p", "-t", "console"])
+    }
+    fn keys(&self, keys: &[&str]) {
+        let mut a = vec!["send-keys", "-t", "console"];
+        a.extend_from_slice(keys);
+        self.cmd(&a);
+    }
+    /// Waits until the screen shows `what`; returns the screen.
+    fn wait_for(&self, what: &str, secs: u64) -> String {
+        let t = Instant::now();
+        loop {
+            let s = self.screen();
+            if s.contains(what) {
+                return s;
+            }
+            assert!(
+                t.elapsed() < Duration::from_secs(secs),
+                "no {what:?} on screen after {secs} s:\n{s}"
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+}
+
+impl Drop for Tmux {
+    fn drop(&mut self) {
+        let _ = Command::new("tmux")
+            .args(["-L", &self.socket, "kill-server"])
+            .output();
+    }
+}
+
+fn wait_file(p: &Path, secs: u64) -> String {
+    let t = Instant::now();
+    loop {
+        if let Ok(s) = std::fs::read_to_string(p) {
+            if !s.is_empty() {
+                return s;
+            }
+        }
+        assert!(
+            t.elapsed() < Duration::from_secs(secs),
+            "{} never written",
+            p.display()
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+#[test]
+fn the_console_in_a_real_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().display().to_string();
+    let bin = env!("CARGO_BIN_EXE_grainlab");
+    let t = Tmux {
+        socket: format!("grainlab-test-{}", std::process::id()),
+    };
+    let script = format!(
+        "cd {d} && {bin} 2> {d}/stderr; echo $? > {d}/exit; echo shell-after-console; sleep 60"
+    );
+    t.cmd(&[
+        "new-session",
+        "-d",
+        "-s",
+        "console",
+        "-x",
+        "120",
+        "-y",
+        "40",
+        "sh",
+        "-c",
+        &script,
+    ]);
+    let s = t.wait_for("▶ running", 30);
+    assert!(
+        s.contains("Stress path") && s.contains("Sample: daytona_beach"),
+        "{s}"
+    );
+    t.keys(&["Space"]);
+    t.wait_for("PAUSED", 10);
+    t.keys(&["+"]);
+    t.wait_for("CSR 0.170", 10);
+    t.keys(&["Space"]);
+    t.keys(&["u"]);
+    let s = t.wait_for("stage 7 (cyclic) begins", 60);
+    assert!(s.contains("cycl"), "{s}");
+    t.keys(&["f"]);
+    t.wait_for("force chains", 10);
+    t.keys(&["?"]);
+    t.wait_for("any key closes this", 10);
+    t.keys(&["x"]);
+    let t0 = Instant::now();
+    while t.screen().contains("any key closes this") {
+        assert!(t0.elapsed() < Duration::from_secs(10), "help did not close");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    t.keys(&["q"]);
+    let code = wait_file(&dir.path().join("exit"), 20);
+    assert_eq!(
+        code.trim(),
+        "0",
+        "exit code; stderr: {:?}",
+        std::fs::read_to_string(dir.path().join("stderr"))
+    );
+    let after = t.wait_for("shell-after-console", 10);
+    assert!(
+        !after.contains("Stress path"),
+        "the alternate screen was left:\n{after}"
+    );
+    let err = std::fs::read_to_string(dir.path().join("stderr")).unwrap();
+    println!("{err}");
+    assert!(
+        err.contains("grainlab console:") && err.contains("KB/s") && err.contains("steps/s"),
+        "{err}"
+    );
+}
