@@ -40,7 +40,7 @@ pub enum Command {
     /// Run a preset headless: prepare and consolidate the sample, write the
     /// history, summary, final state and figures into `--out`.
     Run {
-        /// The preset (TOML).
+        /// The preset: a TOML file or a built-in preset's name.
         preset: PathBuf,
         /// Output directory (created).
         #[arg(long)]

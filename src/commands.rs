@@ -351,15 +351,15 @@ pub fn run(
     library: Option<&Path>,
 ) -> Result<(), Fail> {
     use grainlab::io::preset::Preset;
-    let preset = Preset::read(preset_path)?;
+    let (preset, preset_dir) = Preset::open(preset_path)?;
     let lib = library::library_dir(library);
-    let preset_dir = preset_path.parent().unwrap_or(Path::new("."));
-    let run = preset.build(&lib, preset_dir)?;
+    let run = preset.build(&lib, &preset_dir)?;
     std::fs::create_dir_all(out)
         .map_err(|e| Fail::Input(format!("{}: cannot create: {e}", out.display())))?;
-    let text = std::fs::read_to_string(preset_path)
-        .map_err(|e| Fail::Input(format!("{}: {e}", preset_path.display())))?;
-    write_atomic(&out.join("preset.toml"), &text)
+    let text = preset
+        .source_text()
+        .expect("a preset read from text keeps it");
+    write_atomic(&out.join("preset.toml"), text)
         .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))?;
     let _ = std::fs::remove_file(out.join("checkpoint.json"));
     drive(

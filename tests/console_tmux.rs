@@ -71,16 +71,15 @@ fn wait_file(p: &Path, secs: u64) -> String {
     }
 }
 
-#[test]
-fn the_console_in_a_real_terminal() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path().display().to_string();
+/// Starts `grainlab ARGS` in a new tmux server at 120×40, in `dir`.
+fn start(name: &str, dir: &Path, args: &str) -> Tmux {
+    let d = dir.display().to_string();
     let bin = env!("CARGO_BIN_EXE_grainlab");
     let t = Tmux {
-        socket: format!("grainlab-test-{}", std::process::id()),
+        socket: format!("grainlab-{name}-{}", std::process::id()),
     };
     let script = format!(
-        "cd {d} && {bin} 2> {d}/stderr; echo $? > {d}/exit; echo shell-after-console; sleep 60"
+        "cd {d} && {bin} {args} 2> {d}/stderr; echo $? > {d}/exit; echo shell-after-console; sleep 60"
     );
     t.cmd(&[
         "new-session",
@@ -95,6 +94,36 @@ fn the_console_in_a_real_terminal() {
         "-c",
         &script,
     ]);
+    t
+}
+
+#[test]
+fn teaching_opens_paused_and_says_what_comes_next() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = start("teach", dir.path(), "ui teaching_consolidation");
+    let s = t.wait_for("PAUSED", 30);
+    assert!(s.contains("ottawa_rounded"), "{s}");
+    assert!(
+        s.contains("each started by hand (i)"),
+        "the plan is on screen:\n{s}"
+    );
+    assert!(s.contains("step 0 "), "nothing ran while paused:\n{s}");
+    t.keys(&["Space"]);
+    let s = t.wait_for("WAITING", 60);
+    assert!(
+        s.contains("next increment: servo walls from 10 to 20 kPa"),
+        "{s}"
+    );
+    t.keys(&["i"]);
+    t.wait_for("next increment: target 20 kPa", 10);
+    t.keys(&["q"]);
+    assert_eq!(wait_file(&dir.path().join("exit"), 20).trim(), "0");
+}
+
+#[test]
+fn the_console_in_a_real_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = start("default", dir.path(), "");
     let s = t.wait_for("▶ running", 30);
     assert!(
         s.contains("Stress path") && s.contains("Sample: daytona_beach"),

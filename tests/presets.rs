@@ -110,3 +110,29 @@ fn bad_presets_name_file_line_field_and_range() {
         assert_eq!(err.trim().lines().count(), 1, "{name}: one message: {err}");
     }
 }
+
+#[test]
+fn built_in_presets_are_the_shipped_files_and_build() {
+    use grainlab::io::preset::{BUILTIN, DEFAULT_PRESET};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    assert!(BUILTIN.iter().any(|b| b.0 == DEFAULT_PRESET));
+    for (name, text) in BUILTIN {
+        let file = root.join("presets").join(format!("{name}.toml"));
+        assert_eq!(
+            std::fs::read_to_string(&file).unwrap(),
+            *text,
+            "{name} differs from {}",
+            file.display()
+        );
+        let (p, _) = Preset::open(Path::new(name)).unwrap();
+        p.build(&root.join("shape_library"), &root.join("presets"))
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+    let e = Preset::open(Path::new("no_such_preset"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("no_such_preset") && e.contains(DEFAULT_PRESET),
+        "{e}"
+    );
+}

@@ -364,6 +364,11 @@ impl Preset {
         }
     }
 
+    /// The text the preset was read from.
+    pub fn source_text(&self) -> Option<&str> {
+        self.source.as_ref().map(|s| s.1.as_str())
+    }
+
     /// Reads and checks a preset file.
     pub fn read(path: &Path) -> Result<Preset, InputError> {
         let text = std::fs::read_to_string(path).map_err(|e| InputError::File {

@@ -222,7 +222,14 @@ impl Worker {
         match run {
             Some(run) => {
                 w.sample = 1;
+                let text = format!(
+                    "sample: {}, {}, {} grains",
+                    w.preset.sample.material,
+                    preparation_name(&w.preset.preparation),
+                    run.sim().grains().len()
+                );
                 w.run = Some(run);
+                w.info(EventKind::Stage, text);
             }
             None => w.rebuild(),
         }

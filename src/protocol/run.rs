@@ -394,28 +394,26 @@ impl Run {
                 kpa(if increment > 0.0 { increment } else { p0 }),
                 kpa(p0)
             ),
-            StageSpec::Consolidate { p0, increment, .. } => format!(
-                "then: consolidation to {:.0} kPa{}",
+            StageSpec::Consolidate { p0, increment, .. } if increment > 0.0 => format!(
+                "then {:.0} kPa steps to {:.0} kPa{}",
+                kpa(increment),
                 kpa(p0),
-                if increment > 0.0 {
-                    format!(
-                        " in {:.0} kPa increments{}",
-                        kpa(increment),
-                        if self.d.by_hand { ", each started by hand (i)" } else { "" }
-                    )
+                if self.d.by_hand {
+                    ", each started by hand (i)"
                 } else {
-                    String::new()
+                    ""
                 }
             ),
+            StageSpec::Consolidate { p0, .. } => format!("then consolidation to {:.0} kPa", kpa(p0)),
             StageSpec::Pluviate { ubf, .. } => format!(
-                "pluviation: grains fall under gravity until the unbalanced force is below {ubf:.0e}"
+                "pluviation: grains fall until UBF < {ubf:.0e}"
             ),
             StageSpec::Grow { from, steps, .. } => {
                 format!("growing grains from {:.0} % to full size in {steps} steps", from * 100.0)
             }
             StageSpec::Convert => "converting circles to the material's grain shapes".into(),
             StageSpec::Relax { ubf, .. } => {
-                format!("relaxing between fixed walls until the unbalanced force is below {ubf:.0e}")
+                format!("relaxing between fixed walls until UBF < {ubf:.0e}")
             }
             StageSpec::Compact {
                 p0, target_e, max_cycles, ..

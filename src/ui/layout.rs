@@ -49,7 +49,7 @@ pub fn panels(area: Rect) -> Option<Panels> {
         let right = split(
             Direction::Vertical,
             cols[1],
-            &[Min(10), Length(4), Length(7), Length(7)],
+            &[Min(10), Length(4), Length(8), Length(7)],
         );
         Some(Panels {
             sample: cols[0],
