@@ -71,15 +71,16 @@ fn wait_file(p: &Path, secs: u64) -> String {
     }
 }
 
-/// Starts `grainlab ARGS` in a new tmux server at 120×40, in `dir`.
-fn start(name: &str, dir: &Path, args: &str) -> Tmux {
+/// Starts `grainlab ARGS` in a new tmux server at 120×40, in `dir`; after
+/// it ends, the shell records its exit code and the terminal's modes.
+fn start(name: &str, dir: &Path, env: &str, args: &str) -> Tmux {
     let d = dir.display().to_string();
     let bin = env!("CARGO_BIN_EXE_grainlab");
     let t = Tmux {
         socket: format!("grainlab-{name}-{}", std::process::id()),
     };
     let script = format!(
-        "cd {d} && {bin} {args} 2> {d}/stderr; echo $? > {d}/exit; echo shell-after-console; sleep 60"
+        "cd {d} && {env} {bin} {args} 2> {d}/stderr; echo $? > {d}/exit; stty -a > {d}/stty; echo shell-after-console; sleep 60"
     );
     t.cmd(&[
         "new-session",
@@ -100,7 +101,7 @@ fn start(name: &str, dir: &Path, args: &str) -> Tmux {
 #[test]
 fn teaching_opens_paused_and_says_what_comes_next() {
     let dir = tempfile::tempdir().unwrap();
-    let t = start("teach", dir.path(), "ui teaching_consolidation");
+    let t = start("teach", dir.path(), "", "ui teaching_consolidation");
     let s = t.wait_for("PAUSED", 30);
     assert!(s.contains("ottawa_rounded"), "{s}");
     assert!(
@@ -123,7 +124,7 @@ fn teaching_opens_paused_and_says_what_comes_next() {
 #[test]
 fn the_console_in_a_real_terminal() {
     let dir = tempfile::tempdir().unwrap();
-    let t = start("default", dir.path(), "");
+    let t = start("default", dir.path(), "", "");
     let s = t.wait_for("▶ running", 30);
     assert!(
         s.contains("Stress path") && s.contains("Sample: daytona_beach"),
@@ -166,4 +167,27 @@ fn the_console_in_a_real_terminal() {
         err.contains("grainlab console:") && err.contains("KB/s") && err.contains("steps/s"),
         "{err}"
     );
+}
+
+/// The terminal is back in cooked mode with echo on.
+fn assert_cooked(dir: &Path) {
+    let stty = wait_file(&dir.join("stty"), 10);
+    let words: Vec<&str> = stty.split_whitespace().collect();
+    assert!(
+        words.contains(&"icanon") && words.contains(&"echo"),
+        "raw mode left on: {stty}"
+    );
+}
+
+#[test]
+fn a_panic_puts_the_terminal_back_and_says_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = start("panic", dir.path(), "GRAINLAB_TEST_PANIC=1", "");
+    let code = wait_file(&dir.path().join("exit"), 30);
+    assert_ne!(code.trim(), "0");
+    assert_cooked(dir.path());
+    let after = t.wait_for("shell-after-console", 10);
+    assert!(!after.contains("Stress path"), "the alternate screen was left:\n{after}");
+    let err = std::fs::read_to_string(dir.path().join("stderr")).unwrap();
+    assert!(err.contains("panics on purpose"), "the panic message is lost: {err}");
 }

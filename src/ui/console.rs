@@ -185,7 +185,13 @@ pub fn run_on(
         let mut terminal = Terminal::new(CrosstermBackend::new(out)).map_err(|e| e.to_string())?;
         let handle = live::spawn_on(cfg, run);
         let mut app = App::new(color, chains);
+        // The end-to-end test's way to check that a panic puts the
+        // terminal back: set, the console panics at its first input poll.
+        let panic_test = std::env::var_os("GRAINLAB_TEST_PANIC").is_some();
         let frames = frame_loop(&mut terminal, &handle, &mut app, fps, None, |wait| {
+            if panic_test {
+                panic!("GRAINLAB_TEST_PANIC is set: the console panics on purpose");
+            }
             if !event::poll(wait)? {
                 return Ok(None);
             }
