@@ -18,6 +18,32 @@ pub enum Command {
     /// The lab console: the run live in the terminal, driven from the
     /// keyboard (`?` lists the keys).
     Ui(UiArgs),
+    /// Error against run time: the time-step, disks-per-clump and
+    /// loading-rate studies, as markdown, CSV and log–log SVG plots.
+    Accuracy {
+        /// Output directory (created).
+        #[arg(long)]
+        out: PathBuf,
+        /// The short variant: smaller samples, fewer cycles (under 5 min on 2 cores).
+        #[arg(long)]
+        quick: bool,
+        /// Only this study.
+        #[arg(long, value_parser = ["timestep", "clumps", "rate"])]
+        study: Option<String>,
+        /// Shape library directory.
+        #[arg(long)]
+        library: Option<PathBuf>,
+    },
+    /// The built-in presets: what each builds, and (with --speed) how fast
+    /// it runs headless.
+    Presets {
+        /// Run each headless for this many seconds and report steps/s.
+        #[arg(long, value_name = "SECONDS")]
+        speed: Option<f64>,
+        /// Shape library directory.
+        #[arg(long)]
+        library: Option<PathBuf>,
+    },
     /// Time the engine on a packing file (SPEC §8), in the scene of
     /// shared/data/README.md, to compare with LAMMPS and YADE.
     Bench {

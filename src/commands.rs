@@ -590,3 +590,91 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
     }
     Ok(())
 }
+
+/// `grainlab accuracy`.
+pub fn accuracy(
+    out: &Path,
+    quick: bool,
+    only: Option<&str>,
+    library: Option<&Path>,
+) -> Result<(), Fail> {
+    use grainlab::accuracy::{self, clumps, rate, report, timestep, AccuracyError, Options};
+    let opts = Options {
+        quick,
+        library: library::library_dir(library),
+        work: out.join("work"),
+        verbose: true,
+    };
+    let fail = |e: AccuracyError| match e {
+        AccuracyError::Input(e) => Fail::Input(e.to_string()),
+        e => Fail::Run(e.to_string()),
+    };
+    let t = std::time::Instant::now();
+    let studies = match only {
+        None => accuracy::run(&opts).map_err(fail)?,
+        Some("timestep") => vec![timestep::study(&opts).map_err(fail)?],
+        Some("clumps") => vec![clumps::study(&opts).map_err(fail)?],
+        Some(_) => vec![rate::study(&opts).map_err(fail)?],
+    };
+    let header = format!(
+        "`grainlab accuracy{}{}` took {:.0} s (grainlab {}).",
+        if quick { " --quick" } else { "" },
+        only.map(|s| format!(" --study {s}")).unwrap_or_default(),
+        t.elapsed().as_secs_f64(),
+        env!("CARGO_PKG_VERSION")
+    );
+    report::write(out, &studies, &header)
+        .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))?;
+    for s in &studies {
+        println!("{}", report::markdown(s));
+    }
+    println!("{header} Report: {}", out.join("accuracy.md").display());
+    Ok(())
+}
+
+/// `grainlab presets`.
+pub fn presets(speed: Option<f64>, library: Option<&Path>) -> Result<(), Fail> {
+    use grainlab::io::preset::{Preset, BUILTIN};
+    use grainlab::protocol::{Status, Subsystems};
+    let lib = library::library_dir(library);
+    println!(
+        "| preset | grains | disks | builds (headless) |{}",
+        if speed.is_some() {
+            " steps/s | grain-steps/s |"
+        } else {
+            ""
+        }
+    );
+    println!(
+        "|---|---|---|---|{}",
+        if speed.is_some() { "---|---|" } else { "" }
+    );
+    for (name, _) in BUILTIN {
+        let (preset, dir) = Preset::open(Path::new(name))?;
+        let mut run = preset.build(&lib, &dir)?;
+        let mut line = format!(
+            "| {name} | {} | {} | {} |",
+            run.sim().grains().len(),
+            run.sim().disks().len(),
+            Subsystems::of_run(&run).names()
+        );
+        if let Some(s) = speed {
+            let t = std::time::Instant::now();
+            let (mut steps, mut grain_steps) = (0u64, 0.0);
+            while t.elapsed().as_secs_f64() < s {
+                let before = run.total_steps();
+                let status = run.advance(1000).map_err(|e| Fail::Run(e.to_string()))?;
+                let n = run.total_steps() - before;
+                steps += n;
+                grain_steps += n as f64 * run.sim().grains().len() as f64;
+                if status != Status::Running {
+                    break;
+                }
+            }
+            let secs = t.elapsed().as_secs_f64();
+            line += &format!(" {:.0} | {:.3e} |", steps as f64 / secs, grain_steps / secs);
+        }
+        println!("{line}");
+    }
+    Ok(())
+}

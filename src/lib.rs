@@ -24,6 +24,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod accuracy;
 pub mod bench;
 pub mod contact;
 pub mod control;

@@ -18,6 +18,13 @@ fn main() -> ExitCode {
     }));
     let result = match command {
         cli::Command::Ui(a) => console::ui(a),
+        cli::Command::Presets { speed, library } => commands::presets(speed, library.as_deref()),
+        cli::Command::Accuracy {
+            out,
+            quick,
+            study,
+            library,
+        } => commands::accuracy(&out, quick, study.as_deref(), library.as_deref()),
         cli::Command::Bench {
             packing,
             steps,

@@ -862,6 +862,20 @@ impl Simulation {
         }
     }
 
+    /// Changes the time-step rule (between steps); the new step applies at
+    /// once.
+    pub fn set_time_step(&mut self, ts: TimeStep) {
+        self.params.dt = ts;
+        match ts {
+            TimeStep::Auto { factor, .. } => {
+                let (tc, g) = self.critical_step();
+                self.dt = factor * tc;
+                self.dt_limiter = g;
+            }
+            TimeStep::Fixed(dt) => self.dt = dt,
+        }
+    }
+
     /// Switches gravity (between steps).
     pub fn set_gravity(&mut self, g: Vec2) {
         self.params.gravity = g;

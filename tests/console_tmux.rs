@@ -187,7 +187,13 @@ fn a_panic_puts_the_terminal_back_and_says_why() {
     assert_ne!(code.trim(), "0");
     assert_cooked(dir.path());
     let after = t.wait_for("shell-after-console", 10);
-    assert!(!after.contains("Stress path"), "the alternate screen was left:\n{after}");
+    assert!(
+        !after.contains("Stress path"),
+        "the alternate screen was left:\n{after}"
+    );
     let err = std::fs::read_to_string(dir.path().join("stderr")).unwrap();
-    assert!(err.contains("panics on purpose"), "the panic message is lost: {err}");
+    assert!(
+        err.contains("panics on purpose"),
+        "the panic message is lost: {err}"
+    );
 }

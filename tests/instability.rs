@@ -1,6 +1,6 @@
 //! Contract: when the integration goes unstable the engine stops with an
 //! error naming the step, the grain and the quantity — never a silent NaN
-//! or a hang. Cases: a time step 3× the automatic one; contacts 1e4×
+//! or a hang. Cases: a time step 3× and 1.5× the automatic one; contacts 1e4×
 //! stiffer with the old time step forced; walls driven through each other.
 //! The same stiff contacts with the time step recomputed run fine.
 
@@ -42,6 +42,24 @@ fn time_step_factor_three_stops_with_a_precise_error() {
     let mut sim = packed(params);
     let e = run_until_error(&mut sim, 20_000).expect("factor 3 must go unstable");
     println!("factor 3: {e}");
+    assert_names_step_and_grain(&e);
+}
+
+#[test]
+fn time_step_factor_one_and_a_half_stops_too() {
+    // Leapfrog is stable for ω·dt < 2; a loaded pair has ω = sqrt(2k/m),
+    // so 1.5 of sqrt(m/k) is past the limit (2.12).
+    let params = Params {
+        dt: TimeStep::Auto {
+            factor: 1.5,
+            mode: Default::default(),
+        },
+        local_damping: 0.0,
+        ..Params::default()
+    };
+    let mut sim = packed(params);
+    let e = run_until_error(&mut sim, 50_000).expect("factor 1.5 must go unstable");
+    println!("factor 1.5: {e}");
     assert_names_step_and_grain(&e);
 }
 

@@ -1,6 +1,9 @@
 //! Contract (part of issue 7's stability suite): extreme but legitimate
 //! inputs run with bounded energy and sensible stresses — a size ratio of
-//! 10 in one sample, friction 0 and 10, no damping at all, a single grain.
+//! 10 in one sample, friction 0 and 10 (both consolidate fully, the
+//! frictionless sample denser), no damping at all, a single grain,
+//! and clumps whose disks overlap their neighbours by half a radius (as a
+//! careless shape conversion leaves them), which must push apart and settle.
 //! (Unstable inputs — time step ×3, stiffness ×1e4 with the old step, walls
 //! inverting, CSR 1.5, empty scenes, NaN presets — are in instability.rs,
 //! cyclic.rs and presets.rs.)
@@ -9,6 +12,8 @@ mod common;
 
 use grainlab::measure::wall_stresses;
 use grainlab::model::{Servo, WallDrive, Walls};
+use grainlab::prep::build::Orientation;
+use grainlab::protocol::{Run, StageSpec};
 use grainlab::{GrainSpec, Params, Scene, Simulation, Vec2};
 
 /// Servo-consolidates a scene to 20 kPa; returns the simulation.
@@ -71,14 +76,30 @@ fn size_ratio_ten() {
 
 #[test]
 fn friction_zero_and_ten() {
+    let mut e = Vec::new();
     for mu in [0.0, 10.0] {
         let mut scene = common::settling_scene(300, 4, 1);
         scene.params.mu = mu;
         scene.params.gravity = Vec2::zeros();
-        let sim = consolidate(scene, 20_000);
+        let sim = consolidate(scene, 150_000);
         bounded(&sim);
-        println!("mu {mu}: stresses {:.0?}", wall_stresses(&sim).unwrap());
+        let s = wall_stresses(&sim).unwrap();
+        println!(
+            "mu {mu}: stresses {s:.0?}, e {:.4}",
+            grainlab::measure::void_ratio(&sim).unwrap()
+        );
+        for x in s {
+            assert!(
+                (x / 20e3 - 1.0).abs() < 0.05,
+                "mu {mu}: not consolidated: {s:.0?}"
+            );
+        }
+        e.push(grainlab::measure::void_ratio(&sim).unwrap());
     }
+    assert!(
+        e[0] < e[1] - 0.05,
+        "frictionless grains pack denser: e {e:?}"
+    );
 }
 
 #[test]
@@ -123,4 +144,79 @@ fn a_single_grain() {
         s.pos
     );
     assert!(sim.kinetic_energy() < 1e-12, "at rest");
+}
+
+#[test]
+fn half_radius_overlaps_relax() {
+    // Three-disk clumps on a lattice so tight that each grain's disks
+    // overlap its neighbours' by 50 % of their radius.
+    let r = 1e-4;
+    let clump = |c: Vec2| GrainSpec {
+        disks: [-1.0, 0.0, 1.0]
+            .iter()
+            .map(|&k| grainlab::model::DiskShape {
+                offset: Vec2::new(k * r, 0.0),
+                radius: r,
+            })
+            .collect(),
+        ..GrainSpec::disk(c, r)
+    };
+    let (pitch_x, pitch_y) = (4.0 * r - 0.5 * r, 2.0 * r - 0.5 * r);
+    let mut grains = Vec::new();
+    for i in 0..8 {
+        for j in 0..16 {
+            grains.push(clump(Vec2::new(
+                2.0 * r + i as f64 * pitch_x,
+                r + j as f64 * pitch_y,
+            )));
+        }
+    }
+    // The box leaves room: the clumps fill 57 % of it once apart.
+    let (w, h) = (
+        1.5 * (8.0 * pitch_x + 0.5 * r),
+        1.5 * (16.0 * pitch_y + 0.5 * r),
+    );
+    let deepest = |sim: &Simulation| {
+        sim.pair_contacts()
+            .filter(|c| c.grain_a != c.grain_b)
+            .map(|c| c.overlap)
+            .fold(0.0, f64::max)
+    };
+    let scene = Scene {
+        params: Params::default(),
+        grains,
+        walls: Some(Walls::new([0.0, w, 0.0, h]).unwrap()),
+    };
+    let mut sim = Simulation::new(scene.clone()).unwrap();
+    sim.step().unwrap();
+    let start = deepest(&sim);
+    assert!(
+        start > 0.45 * r,
+        "the case starts at half-radius overlaps: {start:e}"
+    );
+    // Released at once, 5 kN springs fire grains through the soft walls:
+    // that must stop with a precise error, not run on.
+    if let Err(e) = sim.run(200_000) {
+        println!("released at once: {e}");
+        assert!(e.to_string().contains("wall"), "{e}");
+    }
+    // The preparation's way, as after a shape conversion: shrink to 60 %
+    // about each grain's centre and grow back in steps, relaxing each.
+    let stages = vec![
+        StageSpec::Grow {
+            from: 0.6,
+            steps: 8,
+            relax_steps: 3000,
+        },
+        StageSpec::Relax {
+            ubf: 1e-3,
+            max_steps: 200_000,
+        },
+    ];
+    let mut run = Run::new(scene, stages, None, Orientation::Random, 1, 1000, false).unwrap();
+    run.run_to_end().expect("relaxes without instability");
+    bounded(run.sim());
+    let end = deepest(run.sim());
+    println!("deepest overlap {:.3} r -> {:.4} r", start / r, end / r);
+    assert!(end < 0.02 * r, "overlaps relaxed: {:.4} r", end / r);
 }

@@ -8,6 +8,7 @@ use super::latest::Merge;
 use crate::math::{Real, Vec2};
 use crate::protocol::HistoryRow;
 use crate::sim::Simulation;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 /// Grain outlines as member disks in each grain's frame.
@@ -218,8 +219,18 @@ pub fn poses(sim: &Simulation) -> Vec<Pose> {
         .collect()
 }
 
+/// Force-chain copies made in this process, for checks that a headless
+/// run makes none.
+static CHAIN_COPIES: AtomicU64 = AtomicU64::new(0);
+
+/// How many times [`chains`] has run in this process.
+pub fn chain_copies() -> u64 {
+    CHAIN_COPIES.load(Ordering::Relaxed)
+}
+
 /// The `limit` strongest grain–grain contacts by normal force.
 pub fn chains(sim: &Simulation, limit: usize) -> Vec<Chain> {
+    CHAIN_COPIES.fetch_add(1, Ordering::Relaxed);
     let states = &sim.grains().state;
     let mut all: Vec<(Real, Chain)> = sim
         .pair_contacts()

@@ -5,7 +5,9 @@
 pub mod history;
 pub mod run;
 pub mod stage;
+pub mod subsystems;
 
 pub use history::HistoryRow;
 pub use run::{Liquefaction, Run, RunCheckpoint, RunError, StageResult, Status};
 pub use stage::StageSpec;
+pub use subsystems::Subsystems;

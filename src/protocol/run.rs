@@ -233,6 +233,11 @@ impl Run {
         self.d.state.reversals as Real / 2.0
     }
 
+    /// Changes the simulation's time-step rule from now on.
+    pub fn set_time_step(&mut self, ts: crate::params::TimeStep) {
+        self.sim.set_time_step(ts);
+    }
+
     /// The simulation.
     pub fn sim(&self) -> &Simulation {
         &self.sim

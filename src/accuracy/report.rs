@@ -1,0 +1,104 @@
+//! The accuracy report: `accuracy.md` (a table per study with its notes),
+//! `STUDY.csv`, and `STUDY.svg`, error against wall time on log–log axes.
+
+use super::Study;
+use crate::io::figures::{plot, Series};
+use crate::io::output::write_atomic;
+use std::fmt::Write as _;
+use std::path::Path;
+
+const COLOURS: [&str; 4] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
+
+fn cell(v: f64) -> String {
+    if v.is_nan() {
+        "—".into()
+    } else if v.is_infinite() {
+        "unstable".into()
+    } else if v.fract() == 0.0 && v.abs() < 1e6 {
+        format!("{v:.0}")
+    } else if (1e-2..1e4).contains(&v.abs()) {
+        format!("{v:.4}")
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
+/// The markdown of one study.
+pub fn markdown(s: &Study) -> String {
+    let mut m = format!("## {}\n\n| {} | wall s |", s.title, s.setting);
+    for q in &s.quantities {
+        let _ = write!(m, " {q} |");
+    }
+    m.push_str("\n|---|---|");
+    m.push_str(&"---|".repeat(s.quantities.len()));
+    m.push('\n');
+    for r in &s.rows {
+        let _ = write!(m, "| {} | {} |", r.setting, cell(r.wall_s));
+        for v in &r.values {
+            let _ = write!(m, " {} |", cell(*v));
+        }
+        m.push('\n');
+    }
+    m.push('\n');
+    for n in &s.notes {
+        let _ = writeln!(m, "- {n}");
+    }
+    m
+}
+
+/// The CSV of one study.
+pub fn csv(s: &Study) -> String {
+    let mut c = String::from("setting,wall_s");
+    for q in &s.quantities {
+        let _ = write!(c, ",{}", q.replace(',', ";"));
+    }
+    c.push('\n');
+    for r in &s.rows {
+        let _ = write!(c, "{},{}", r.setting, r.wall_s);
+        for v in &r.values {
+            let _ = write!(c, ",{v}");
+        }
+        c.push('\n');
+    }
+    c
+}
+
+/// Error against wall time, log10 on both axes; zero, unstable and
+/// missing values are left out.
+pub fn svg(s: &Study) -> String {
+    let series: Vec<Series> = s
+        .plotted
+        .iter()
+        .enumerate()
+        .map(|(k, &q)| Series {
+            name: &s.quantities[q],
+            points: s
+                .rows
+                .iter()
+                .filter(|r| r.wall_s > 0.0 && r.values[q] > 0.0 && r.values[q].is_finite())
+                .map(|r| (r.wall_s.log10(), r.values[q].log10()))
+                .collect(),
+            colour: COLOURS[k % COLOURS.len()],
+        })
+        .collect();
+    plot(
+        &format!("{}: error against wall time", s.title),
+        "log10 wall time (s)",
+        "log10 error",
+        &series,
+        &[],
+    )
+}
+
+/// Writes the whole report into `dir`.
+pub fn write(dir: &Path, studies: &[Study], header: &str) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let mut md = format!("# grainlab accuracy\n\n{header}\n\n");
+    for s in studies {
+        md.push_str(&markdown(s));
+        md.push('\n');
+        write_atomic(&dir.join(format!("{}.csv", s.key)), &csv(s))?;
+        write_atomic(&dir.join(format!("{}.svg", s.key)), &svg(s))?;
+    }
+    write_atomic(&dir.join("accuracy.md"), &md)
+}

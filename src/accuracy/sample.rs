@@ -1,0 +1,66 @@
+//! The samples the studies share: a pluviated sample of a library material,
+//! held at the start of its consolidation, and the same consolidated.
+
+use super::{AccuracyError, Options};
+use crate::io::preset::SampleSpec;
+use crate::io::preset::{OutputSpec, PreparationSpec, Preset};
+use crate::protocol::{Run, RunCheckpoint, StageSpec, Status};
+use std::path::Path;
+use std::time::Instant;
+
+/// The material of the studies: the most angular, where shape costs most.
+pub const MATERIAL: &str = "ottawa_angular";
+
+/// The preset of the studies' samples: `side` × `side` of `material`,
+/// pluviated and consolidated to 40 kPa.
+pub fn preset(material: &str, side: f64, seed: u64, stages: Vec<StageSpec>) -> Preset {
+    Preset::new(
+        format!("accuracy: {material} {:.0} mm", side * 1e3),
+        seed,
+        SampleSpec {
+            material: material.into(),
+            width: side,
+            height: side,
+            ..SampleSpec::default()
+        },
+        PreparationSpec::Pluviation {
+            damping: 0.3,
+            ubf: 1e-2,
+        },
+        stages,
+        OutputSpec {
+            record_every: 200,
+            svg: false,
+            vtk: false,
+        },
+    )
+}
+
+/// The side of the studies' samples.
+pub fn side(opts: &Options) -> f64 {
+    if opts.quick {
+        3e-3
+    } else {
+        4e-3
+    }
+}
+
+/// Runs `run` until stage `k` begins (or the end); returns the wall time.
+pub fn run_until_stage(run: &mut Run, k: usize) -> Result<f64, AccuracyError> {
+    let t = Instant::now();
+    while run.current() < k {
+        if run.advance_stage()? == Status::Finished {
+            break;
+        }
+    }
+    Ok(t.elapsed().as_secs_f64())
+}
+
+/// A pluviated sample at the start of its consolidation (stage 2), with
+/// the preparation's wall time.
+pub fn pluviated(opts: &Options, library: &Path) -> Result<(RunCheckpoint, f64), AccuracyError> {
+    let p = preset(MATERIAL, side(opts), 1, Vec::new());
+    let mut run = p.build(library, Path::new("."))?;
+    let wall = run_until_stage(&mut run, 1)?;
+    Ok((run.checkpoint(), wall))
+}

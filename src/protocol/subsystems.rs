@@ -1,0 +1,75 @@
+//! What a scene builds: gravity, walls, servo control, history, force-chain
+//! export and rendering. A scene builds only what it needs: a two-disk
+//! collision has no walls, servo or history; a headless run draws nothing
+//! and copies no force chains (only its final `sample.svg` draws them).
+
+use super::{Run, StageSpec};
+use crate::model::WallDrive;
+use crate::sim::Simulation;
+
+/// The subsystems a scene or run builds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub struct Subsystems {
+    /// Gravity acts at some point (pluviation, or set in the parameters).
+    pub gravity: bool,
+    /// The box has walls.
+    pub walls: bool,
+    /// Some wall is servo-controlled at some point.
+    pub servo: bool,
+    /// History rows are recorded.
+    pub history: bool,
+    /// Contact forces are copied out while running (only the console does,
+    /// while it shows force chains).
+    pub force_chains: bool,
+    /// Something draws while running (only the console).
+    pub rendering: bool,
+}
+
+impl Subsystems {
+    /// Those of a bare simulation: no protocol, so no history.
+    pub fn of_simulation(sim: &Simulation) -> Subsystems {
+        let walls = sim.walls();
+        Subsystems {
+            gravity: sim.params().gravity.norm() > 0.0,
+            walls: walls.is_some(),
+            servo: walls.is_some_and(|w| w.drive.iter().any(|d| matches!(d, WallDrive::Servo(_)))),
+            ..Subsystems::default()
+        }
+    }
+
+    /// Those of a headless run of its stages.
+    pub fn of_run(run: &Run) -> Subsystems {
+        let sim = Subsystems::of_simulation(run.sim());
+        let stages = run.stages();
+        Subsystems {
+            gravity: sim.gravity
+                || stages
+                    .iter()
+                    .any(|s| matches!(s, StageSpec::Pluviate { .. })),
+            servo: sim.servo
+                || stages.iter().any(|s| {
+                    matches!(s, StageSpec::Consolidate { .. } | StageSpec::Compact { .. })
+                }),
+            history: true,
+            ..sim
+        }
+    }
+
+    /// The names of the subsystems built, or `none`.
+    pub fn names(&self) -> String {
+        let all = [
+            (self.gravity, "gravity"),
+            (self.walls, "walls"),
+            (self.servo, "servo"),
+            (self.history, "history"),
+            (self.force_chains, "force chains"),
+            (self.rendering, "rendering"),
+        ];
+        let on: Vec<&str> = all.iter().filter(|a| a.0).map(|a| a.1).collect();
+        if on.is_empty() {
+            "none".into()
+        } else {
+            on.join(", ")
+        }
+    }
+}
