@@ -222,18 +222,23 @@ impl Worker {
         match run {
             Some(run) => {
                 w.sample = 1;
-                let text = format!(
-                    "sample: {}, {}, {} grains",
-                    w.preset.sample.material,
-                    preparation_name(&w.preset.preparation),
-                    run.sim().grains().len()
-                );
+                let text = w.describe("sample", &run);
                 w.run = Some(run);
                 w.info(EventKind::Stage, text);
             }
             None => w.rebuild(),
         }
         w
+    }
+
+    /// `what: material, preparation, N grains`.
+    fn describe(&self, what: &str, run: &Run) -> String {
+        format!(
+            "{what}: {}, {}, {} grains",
+            self.preset.sample.material,
+            preparation_name(&self.preset.preparation),
+            run.sim().grains().len()
+        )
     }
 
     fn info(&mut self, kind: EventKind, text: impl Into<String>) {
@@ -253,12 +258,7 @@ impl Worker {
         self.ended = false;
         match self.preset.build(&self.cfg.library, &self.cfg.preset_dir) {
             Ok(run) => {
-                let text = format!(
-                    "new sample: {}, {}, {} grains",
-                    self.preset.sample.material,
-                    preparation_name(&self.preset.preparation),
-                    run.sim().grains().len()
-                );
+                let text = self.describe("new sample", &run);
                 self.run = Some(run);
                 self.phase = Phase::Running;
                 self.info(EventKind::Stage, text);

@@ -524,22 +524,7 @@ impl Run {
     }
 
     fn record(&mut self) {
-        let cycle = self.d.state.reversals as Real / 2.0;
-        let name = self
-            .d
-            .stages
-            .get(self.d.current)
-            .map_or("done", |s| s.name());
-        let mut row = HistoryRow::measure(
-            &self.sim,
-            self.total_steps(),
-            self.total_time(),
-            name,
-            cycle,
-            self.d.reference,
-            self.d.p0,
-        );
-        row.csr = self.d.state.csr;
+        let row = self.measure_now();
         self.d.history.push(row);
     }
 
