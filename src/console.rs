@@ -37,6 +37,13 @@ pub fn ui(a: UiArgs) -> Result<(), Fail> {
     // Build once here, so a preset that cannot be built is a plain error
     // (exit code 2) before the screen changes.
     let run = cfg.preset.build(&cfg.library, &cfg.preset_dir)?;
+    use std::io::IsTerminal;
+    if !(std::io::stdin().is_terminal() && std::io::stdout().is_terminal()) {
+        return Err(Fail::Input(format!(
+            "the console needs a terminal (stdin and stdout are not one); headless: grainlab run {} --out DIR",
+            arg.display()
+        )));
+    }
     let color = !theme::no_color_env();
     let r = console::run_on(cfg, Some(run), a.fps, color).map_err(Fail::Run)?;
     eprintln!(

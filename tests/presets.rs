@@ -136,3 +136,35 @@ fn built_in_presets_are_the_shipped_files_and_build() {
         "{e}"
     );
 }
+
+#[test]
+fn the_console_refuses_bad_presets_and_a_missing_terminal_with_code_2() {
+    let bin = env!("CARGO_BIN_EXE_grainlab");
+    let out = Command::new(bin)
+        .args(["ui", "no_such_preset"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("no_such_preset") && err.contains("built in"),
+        "{err}"
+    );
+    // No terminal (as under CI): a clear message, not a half-drawn screen.
+    let out = Command::new(bin)
+        .arg("ui")
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("needs a terminal") && err.contains("grainlab run"),
+        "{err}"
+    );
+    let out = Command::new(bin)
+        .args(["ui", "--fps", "0"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "fps out of range");
+}
