@@ -7,7 +7,9 @@ use crate::io::output::write_atomic;
 use std::fmt::Write as _;
 use std::path::Path;
 
-const COLOURS: [&str; 4] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
+const COLOURS: [&str; 6] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
+];
 
 fn cell(v: f64) -> String {
     if v.is_nan() {
@@ -63,24 +65,55 @@ pub fn csv(s: &Study) -> String {
     c
 }
 
-/// Error against wall time, log10 on both axes; zero, unstable and
-/// missing values are left out.
+/// Error against wall time, log10 on both axes, one line per plotted
+/// quantity and per group of settings (the setting's first word, e.g. the
+/// bound), in order of wall time; zero, unstable and missing values and
+/// the noise floor are left out.
 pub fn svg(s: &Study) -> String {
-    let series: Vec<Series> = s
+    let mut groups: Vec<&str> = Vec::new();
+    for r in &s.rows {
+        let g = r.setting.split_whitespace().next().unwrap_or("");
+        if !groups.contains(&g) && !r.setting.contains("noise") {
+            groups.push(g);
+        }
+    }
+    let grouped = groups.len() > 1;
+    let names: Vec<String> = s
         .plotted
         .iter()
-        .enumerate()
-        .map(|(k, &q)| Series {
-            name: &s.quantities[q],
-            points: s
-                .rows
-                .iter()
-                .filter(|r| r.wall_s > 0.0 && r.values[q] > 0.0 && r.values[q].is_finite())
-                .map(|r| (r.wall_s.log10(), r.values[q].log10()))
-                .collect(),
-            colour: COLOURS[k % COLOURS.len()],
+        .flat_map(|&q| {
+            groups.iter().map(move |g| {
+                if grouped {
+                    format!("{g}: {}", s.quantities[q])
+                } else {
+                    s.quantities[q].clone()
+                }
+            })
         })
         .collect();
+    let mut series = Vec::new();
+    for (k, (q, g)) in s
+        .plotted
+        .iter()
+        .flat_map(|&q| groups.iter().map(move |g| (q, *g)))
+        .enumerate()
+    {
+        let mut points: Vec<(f64, f64)> = s
+            .rows
+            .iter()
+            .filter(|r| {
+                r.setting.split_whitespace().next() == Some(g) && !r.setting.contains("noise")
+            })
+            .filter(|r| r.wall_s > 0.0 && r.values[q] > 0.0 && r.values[q].is_finite())
+            .map(|r| (r.wall_s.log10(), r.values[q].log10()))
+            .collect();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        series.push(Series {
+            name: &names[k],
+            points,
+            colour: COLOURS[k % COLOURS.len()],
+        });
+    }
     plot(
         &format!("{}: error against wall time", s.title),
         "log10 wall time (s)",

@@ -169,7 +169,7 @@ pub fn study(opts: &Options) -> Result<Study, AccuracyError> {
             "consolidated e (abs.)".into(),
             "consolidated p' (rel.)".into(),
         ],
-        plotted: vec![2, 3],
+        plotted: vec![0, 2],
         rows,
         notes: vec![
             format!(
