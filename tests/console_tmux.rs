@@ -136,8 +136,8 @@ fn the_console_in_a_real_terminal() {
     t.wait_for("CSR 0.170", 10);
     t.keys(&["Space"]);
     t.keys(&["u"]);
-    let s = t.wait_for("stage 7 (cyclic) begins", 60);
-    assert!(s.contains("cycl"), "{s}");
+    // The stress-path title stays once cycling has begun (log lines scroll).
+    t.wait_for("(kPa), cyclic shear", 60);
     t.keys(&["f"]);
     t.wait_for("force chains", 10);
     t.keys(&["?"]);
