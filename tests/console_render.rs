@@ -17,6 +17,7 @@ use std::sync::Arc;
 /// force chains, a stress path of two cycles, and a log.
 fn app(color: bool) -> App {
     let mut app = App::new(color, true);
+    app.sample = 1;
     let mut start = vec![0u32];
     let mut offset = Vec::new();
     let mut radius = Vec::new();
@@ -278,9 +279,9 @@ fn every_size_renders_without_panic() {
             }
         }
     }
-    // Empty state: nothing received yet.
+    // Empty state: nothing received yet, and it says so.
     let empty = App::new(true, false);
-    render(&empty, 120, 40);
+    assert!(text(&render(&empty, 120, 40)).contains("starting"));
     render(&empty, 80, 24);
 }
 

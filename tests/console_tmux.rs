@@ -125,11 +125,10 @@ fn teaching_opens_paused_and_says_what_comes_next() {
 fn the_console_in_a_real_terminal() {
     let dir = tempfile::tempdir().unwrap();
     let t = start("default", dir.path(), "", "");
-    let s = t.wait_for("▶ running", 30);
-    assert!(
-        s.contains("Stress path") && s.contains("Sample: daytona_beach"),
-        "{s}"
-    );
+    // The first snapshot has arrived once the material is named.
+    t.wait_for("Sample: daytona_beach", 30);
+    let s = t.wait_for("▶ running", 10);
+    assert!(s.contains("Stress path"), "{s}");
     t.keys(&["Space"]);
     t.wait_for("PAUSED", 10);
     t.keys(&["+"]);

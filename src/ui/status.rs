@@ -37,6 +37,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let st = &app.status;
     let (phase, phase_style) = match (st.phase, app.worker_gone.is_some()) {
         (_, true) => ("■ STOPPED", theme.alarm()),
+        _ if app.sample == 0 => ("○ starting", theme.dim()),
         (Phase::Running, _) => ("▶ running", theme.ok()),
         (Phase::Paused, _) => ("⏸ PAUSED", theme.accent()),
         (Phase::WaitingForIncrement, _) => {
