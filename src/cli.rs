@@ -71,29 +71,17 @@ pub enum Command {
         /// Output directory (created).
         #[arg(long)]
         out: PathBuf,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
-        /// Write a resumable checkpoint every this many steps.
-        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-        checkpoint_every: Option<u64>,
-        /// Shape library directory (default: $GRAINLAB_LIBRARY, else ./shape_library, else built in).
-        #[arg(long)]
-        library: Option<PathBuf>,
+        /// How to run it.
+        #[command(flatten)]
+        options: RunOptions,
     },
     /// Continue an interrupted run from the last checkpoint in its directory.
     Resume {
         /// The run's output directory.
         dir: PathBuf,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
-        /// Write a resumable checkpoint every this many steps.
-        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-        checkpoint_every: Option<u64>,
-        /// Shape library directory.
-        #[arg(long)]
-        library: Option<PathBuf>,
+        /// How to run it.
+        #[command(flatten)]
+        options: RunOptions,
     },
     /// CSR–N sweeps over materials × preparations × CSR × seeds (rerunning
     /// resumes; `merge` joins shards).
@@ -237,4 +225,18 @@ fn parse_fps(s: &str) -> Result<f64, String> {
     } else {
         Err(format!("{v} is outside 0.5..=120 frames per second"))
     }
+}
+
+/// The options of a headless run, `run` and `resume` alike.
+#[derive(Debug, clap::Args)]
+pub struct RunOptions {
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Write a resumable checkpoint every this many steps.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub checkpoint_every: Option<u64>,
+    /// Shape library directory (default: $GRAINLAB_LIBRARY, else ./shape_library, else built in).
+    #[arg(long)]
+    pub library: Option<PathBuf>,
 }

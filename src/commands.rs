@@ -1,9 +1,10 @@
 //! What each command does, on top of the library; errors are sorted into
 //! bad input (exit code 2) and failed runs (exit code 1).
 
-use crate::cli::ShapesAction;
+use crate::cli::{RunOptions, ShapesAction};
 use grainlab::bench;
 use grainlab::geometry::Outline;
+use grainlab::io::output::write_atomic;
 use grainlab::shapes::fit::{fit, FitParams, Method};
 use grainlab::shapes::library::{self, GrainRecord, MaterialFile};
 use grainlab::shapes::{draw, image, svg};
@@ -336,20 +337,14 @@ fn read_outline_csv(path: &Path) -> Result<Outline, Fail> {
     Outline::new(pts).map_err(|e| Fail::Input(format!("{}: {e}", path.display())))
 }
 
-fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path)
-}
-
 /// `grainlab run`.
-pub fn run(
-    preset_path: &Path,
-    out: &Path,
-    quiet: bool,
-    checkpoint_every: Option<u64>,
-    library: Option<&Path>,
-) -> Result<(), Fail> {
+pub fn run(preset_path: &Path, out: &Path, options: &RunOptions) -> Result<(), Fail> {
+    let RunOptions {
+        quiet,
+        checkpoint_every,
+        ref library,
+    } = *options;
+    let library = library.as_deref();
     use grainlab::io::preset::Preset;
     let (preset, preset_dir) = Preset::open(preset_path)?;
     let lib = library::library_dir(library);
@@ -373,12 +368,13 @@ pub fn run(
 }
 
 /// `grainlab resume`.
-pub fn resume(
-    dir: &Path,
-    quiet: bool,
-    checkpoint_every: Option<u64>,
-    library: Option<&Path>,
-) -> Result<(), Fail> {
+pub fn resume(dir: &Path, options: &RunOptions) -> Result<(), Fail> {
+    let RunOptions {
+        quiet,
+        checkpoint_every,
+        ref library,
+    } = *options;
+    let library = library.as_deref();
     use grainlab::io::preset::Preset;
     use grainlab::protocol::{Run, RunCheckpoint};
     let preset = Preset::read(&dir.join("preset.toml"))?;
@@ -638,6 +634,9 @@ pub fn presets(speed: Option<f64>, library: Option<&Path>) -> Result<(), Fail> {
     use grainlab::protocol::{Status, Subsystems};
     let lib = library::library_dir(library);
     println!(
+        "Headless, no preset renders or copies force chains; the console does, while shown.\n"
+    );
+    println!(
         "| preset | grains | disks | builds (headless) |{}",
         if speed.is_some() {
             " steps/s | grain-steps/s |"
@@ -652,6 +651,8 @@ pub fn presets(speed: Option<f64>, library: Option<&Path>) -> Result<(), Fail> {
     for (name, _) in BUILTIN {
         let (preset, dir) = Preset::open(Path::new(name))?;
         let mut run = preset.build(&lib, &dir)?;
+        // Headless, none of them renders or copies force chains: only the
+        // console does (tests/lean_scenes.rs counts the copies).
         let mut line = format!(
             "| {name} | {} | {} | {} |",
             run.sim().grains().len(),

@@ -45,7 +45,7 @@ pub fn ui(a: UiArgs) -> Result<(), Fail> {
         )));
     }
     let color = !theme::no_color_env();
-    let r = console::run_on(cfg, Some(run), a.fps, color).map_err(Fail::Run)?;
+    let r = console::run_on(cfg, Some(run), color).map_err(Fail::Run)?;
     eprintln!(
         "grainlab console: {:.1} s, {} frames, {:.1} KB/s to the terminal; physics {:.0} steps/s over {} steps",
         r.seconds,

@@ -37,16 +37,9 @@ fn main() -> ExitCode {
         cli::Command::Run {
             preset,
             out,
-            quiet,
-            checkpoint_every,
-            library,
-        } => commands::run(&preset, &out, quiet, checkpoint_every, library.as_deref()),
-        cli::Command::Resume {
-            dir,
-            quiet,
-            checkpoint_every,
-            library,
-        } => commands::resume(&dir, quiet, checkpoint_every, library.as_deref()),
+            options,
+        } => commands::run(&preset, &out, &options),
+        cli::Command::Resume { dir, options } => commands::resume(&dir, &options),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -728,19 +728,24 @@ impl Simulation {
             })
     }
 
+    /// The member disks of grain `k` in its frame.
+    fn disk_shapes(&self, k: usize) -> Vec<DiskShape> {
+        self.grains
+            .disks(k)
+            .map(|i| DiskShape {
+                offset: self.disks.offset[i],
+                radius: self.disks.radius[i],
+            })
+            .collect()
+    }
+
     /// A checkpoint of the whole state.
     pub fn checkpoint(&self) -> Checkpoint {
         let g = &self.grains;
         let d = &self.disks;
         let specs = (0..g.len())
             .map(|k| CheckpointGrain {
-                disks: g
-                    .disks(k)
-                    .map(|i| DiskShape {
-                        offset: d.offset[i],
-                        radius: d.radius[i],
-                    })
-                    .collect(),
+                disks: self.disk_shapes(k),
                 mass: g.mass[k],
                 inertia: g.inertia[k],
                 area: g.area[k],
@@ -834,18 +839,11 @@ impl Simulation {
     /// contact history dropped), e.g. to remove or resize grains.
     pub fn scene_now(&self) -> Scene {
         let g = &self.grains;
-        let d = &self.disks;
         let grains = (0..g.len())
             .map(|k| {
                 let s = &g.state[k];
                 GrainSpec {
-                    disks: g
-                        .disks(k)
-                        .map(|i| DiskShape {
-                            offset: d.offset[i],
-                            radius: d.radius[i],
-                        })
-                        .collect(),
+                    disks: self.disk_shapes(k),
                     pos: s.pos,
                     theta: s.theta,
                     vel: s.vel,

@@ -91,7 +91,6 @@ fn app(color: bool) -> App {
         });
     }
     app.status = Status {
-        preset: "Daytona Beach Sand, cyclic".into(),
         material: "daytona_beach".into(),
         preparation: "compaction".into(),
         stage: "cyclic".into(),

@@ -33,7 +33,7 @@ fn scenes_build_only_what_they_need() {
     assert!(sim.walls().is_none());
 
     // Built-in presets: pluviation has gravity, compaction not; all have
-    // walls, servo and history; none copies force chains or draws.
+    // walls, servo and history.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for (name, _) in BUILTIN {
         let (p, dir) = Preset::open(Path::new(name)).unwrap();
@@ -45,7 +45,6 @@ fn scenes_build_only_what_they_need() {
             "{name}"
         );
         assert!(s.walls && s.servo && s.history, "{name}: {s:?}");
-        assert!(!s.force_chains && !s.rendering, "{name}: {s:?}");
     }
 
     // A headless run to the end copies no force chains.

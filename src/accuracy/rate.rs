@@ -3,24 +3,18 @@
 //! each load reversal, over p0', and R_u at the end, from the same
 //! consolidated sample, with the wall time of each.
 
-use super::{sample, AccuracyError, Options, Row, Study};
+use super::sample::{self, Start};
+use super::{AccuracyError, Options, Row, Study};
 use crate::math::Real;
-use crate::protocol::{Run, StageSpec};
-use crate::shapes::library;
+use crate::protocol::StageSpec;
 use std::time::Instant;
 
 /// Cyclic stress ratio of the study.
 pub const CSR: Real = 0.05;
 
 /// `(p' at each reversal, R_u at the end, wall s)` at inertial number `i`.
-fn cycle(
-    start: &crate::protocol::RunCheckpoint,
-    opts: &Options,
-    i: Real,
-    cycles: Real,
-) -> Result<(Vec<Real>, Real, f64), AccuracyError> {
-    let material = library::load(&opts.library, sample::MATERIAL)?;
-    let mut run = Run::restore(start.clone(), Some(material))?;
+fn cycle(start: &Start, i: Real, cycles: Real) -> Result<(Vec<Real>, Real, f64), AccuracyError> {
+    let mut run = start.restore()?;
     let spec: StageSpec = toml::from_str(&format!(
         "kind = \"cyclic\"\ncsr = {CSR}\nmax_cycles = {cycles}\ninertial = {i}\nru_limit = 1.0"
     ))
@@ -47,18 +41,20 @@ fn cycle(
 
 /// Runs the study.
 pub fn study(opts: &Options) -> Result<Study, AccuracyError> {
-    let (start, _) = sample::pluviated(opts, &opts.library)?;
+    let (pluviated, _) = sample::pluviated(opts)?;
     // Consolidate once; every rate starts from this state.
-    let material = library::load(&opts.library, sample::MATERIAL)?;
-    let mut run = Run::restore(start, Some(material))?;
+    let mut run = pluviated.restore()?;
     run.run_to_end()?;
     let p0 = run.p0();
-    let start = run.checkpoint();
+    let start = Start {
+        checkpoint: run.checkpoint(),
+        material: pluviated.material,
+    };
     let rates: &[Real] = &[1e-2, 3e-3, 1e-3, 3e-4, 1e-4];
     let cycles = if opts.quick { 3.0 } else { 5.0 };
     let mut out = Vec::new();
     for &i in rates {
-        let r = cycle(&start, opts, i, cycles)?;
+        let r = cycle(&start, i, cycles)?;
         if opts.verbose {
             eprintln!(
                 "rate: I = {i:e}: p' at reversals {:?}, R_u {:.3}, {:.1} s",

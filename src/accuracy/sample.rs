@@ -5,6 +5,7 @@ use super::{AccuracyError, Options};
 use crate::io::preset::SampleSpec;
 use crate::io::preset::{OutputSpec, PreparationSpec, Preset};
 use crate::protocol::{Run, RunCheckpoint, StageSpec, Status};
+use crate::shapes::library::{self, MaterialFile};
 use std::path::Path;
 use std::time::Instant;
 
@@ -56,11 +57,35 @@ pub fn run_until_stage(run: &mut Run, k: usize) -> Result<f64, AccuracyError> {
     Ok(t.elapsed().as_secs_f64())
 }
 
+/// A saved state of the studies' sample and its material, to run
+/// variants from.
+#[derive(Debug, Clone)]
+pub struct Start {
+    /// The saved run.
+    pub checkpoint: RunCheckpoint,
+    /// Its material, loaded once.
+    pub material: MaterialFile,
+}
+
+impl Start {
+    /// A run from the saved state.
+    pub fn restore(&self) -> Result<Run, AccuracyError> {
+        Ok(Run::restore(
+            self.checkpoint.clone(),
+            Some(self.material.clone()),
+        )?)
+    }
+}
+
 /// A pluviated sample at the start of its consolidation (stage 2), with
 /// the preparation's wall time.
-pub fn pluviated(opts: &Options, library: &Path) -> Result<(RunCheckpoint, f64), AccuracyError> {
+pub fn pluviated(opts: &Options) -> Result<(Start, f64), AccuracyError> {
     let p = preset(MATERIAL, side(opts), 1, Vec::new());
-    let mut run = p.build(library, Path::new("."))?;
+    let mut run = p.build(&opts.library, Path::new("."))?;
     let wall = run_until_stage(&mut run, 1)?;
-    Ok((run.checkpoint(), wall))
+    let start = Start {
+        checkpoint: run.checkpoint(),
+        material: library::load(&opts.library, MATERIAL)?,
+    };
+    Ok((start, wall))
 }

@@ -4,12 +4,11 @@
 //! restitution, and of a consolidated sample's e and p' against the run at
 //! factor 0.05 (clump bound), from the same pluviated packing.
 
-use super::{rel, sample, AccuracyError, Options, Row, Study};
+use super::sample::{self, Start};
+use super::{rel, AccuracyError, Options, Row, Study};
 use crate::math::{Real, Vec2};
 use crate::params::{DtMode, NormalDamping, Params, TimeStep};
-use crate::protocol::{Run, RunCheckpoint};
 use crate::scene::{GrainSpec, Scene};
-use crate::shapes::library;
 use crate::sim::Simulation;
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -79,13 +78,8 @@ pub fn collision(factor: Real, mode: DtMode) -> Result<(Real, Real), crate::SimE
     Ok((rel(duration, t_exact), rel(e, e_exact)))
 }
 
-fn consolidate(
-    start: &RunCheckpoint,
-    opts: &Options,
-    ts: TimeStep,
-) -> Result<(f64, f64, f64), super::AccuracyError> {
-    let material = library::load(&opts.library, sample::MATERIAL)?;
-    let mut run = Run::restore(start.clone(), Some(material))?;
+fn consolidate(start: &Start, ts: TimeStep) -> Result<(f64, f64, f64), AccuracyError> {
+    let mut run = start.restore()?;
     run.set_time_step(ts);
     let t = Instant::now();
     run.run_to_end()?;
@@ -96,12 +90,12 @@ fn consolidate(
 
 /// Runs the study.
 pub fn study(opts: &Options) -> Result<Study, AccuracyError> {
-    let (start, prep) = sample::pluviated(opts, &opts.library)?;
+    let (start, prep) = sample::pluviated(opts)?;
     if opts.verbose {
         eprintln!("timestep: pluviated in {prep:.1} s");
     }
     let auto = |factor, mode| TimeStep::Auto { factor, mode };
-    let (e_ref, p_ref, w_ref) = consolidate(&start, opts, auto(0.05, DtMode::Clump))?;
+    let (e_ref, p_ref, w_ref) = consolidate(&start, auto(0.05, DtMode::Clump))?;
     let mut rows = Vec::new();
     let disk_factors: &[Real] = if opts.quick {
         &[0.2, 0.5, 0.8]
@@ -125,7 +119,7 @@ pub fn study(opts: &Options) -> Result<Study, AccuracyError> {
         let (e, p, wall) = if mode == DtMode::Clump && f == 0.05 {
             (e_ref, p_ref, w_ref)
         } else {
-            match consolidate(&start, opts, auto(f, mode)) {
+            match consolidate(&start, auto(f, mode)) {
                 Ok(x) => x,
                 Err(AccuracyError::Run(_)) => (Real::INFINITY, Real::INFINITY, Real::NAN),
                 Err(e) => return Err(e),
@@ -146,7 +140,7 @@ pub fn study(opts: &Options) -> Result<Study, AccuracyError> {
     // and 20 %: how far any perturbation moves a consolidated sample.
     let mut floor: (Real, Real, f64) = (0.0, 0.0, 0.0);
     for f in [0.045, 0.055, 0.06] {
-        let (e_n, p_n, w_n) = consolidate(&start, opts, auto(f, DtMode::Clump))?;
+        let (e_n, p_n, w_n) = consolidate(&start, auto(f, DtMode::Clump))?;
         floor = (
             floor.0.max((e_n - e_ref).abs()),
             floor.1.max(rel(p_n, p_ref)),

@@ -107,8 +107,6 @@ pub enum Phase {
 /// The numbers of the status panel.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Status {
-    /// Preset name.
-    pub preset: String,
     /// Material key.
     pub material: String,
     /// Preparation (`pluviation`, `compaction`, `packing`).

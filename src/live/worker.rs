@@ -164,8 +164,30 @@ struct Worker {
     dirty: bool,
     last_publish: Option<Instant>,
     chunk: u64,
-    rate: (u64, f64, Real),
+    rate: Rate,
     stats: WorkerStats,
+}
+
+/// Steps per second over windows of half a second of running.
+#[derive(Debug, Default)]
+struct Rate {
+    steps: u64,
+    seconds: f64,
+    per_s: Real,
+}
+
+impl Rate {
+    fn add(&mut self, steps: u64, seconds: f64) {
+        self.steps += steps;
+        self.seconds += seconds;
+        // The first reading at once, then one per window.
+        if self.seconds > 0.5 || (self.per_s == 0.0 && self.seconds > 0.0) {
+            self.per_s = self.steps as Real / self.seconds;
+        }
+        if self.seconds > 0.5 {
+            (self.steps, self.seconds) = (0, 0.0);
+        }
+    }
 }
 
 /// The cyclic stage a preset asks for, or the paper's defaults at CSR 0.16.
@@ -216,7 +238,7 @@ impl Worker {
             dirty: true,
             last_publish: None,
             chunk: 100,
-            rate: (0, 0.0, 0.0),
+            rate: Rate::default(),
             stats: WorkerStats::default(),
         };
         match run {
@@ -282,7 +304,7 @@ impl Worker {
                 }
             }
             if self.active() {
-                self.step_chunk();
+                self.advance(None);
                 let due = self
                     .last_publish
                     .is_none_or(|t| t.elapsed().as_secs_f64() >= 1.0 / self.cfg.fps);
@@ -326,14 +348,7 @@ impl Worker {
             let want = (0.01 / per_step.max(1e-9)) as u64;
             self.chunk = want.clamp(10, 20_000);
         }
-        self.rate.0 += steps;
-        self.rate.1 += dt;
-        if self.rate.1 > 0.5 {
-            self.rate.2 = self.rate.0 as Real / self.rate.1;
-            self.rate = (0, 0.0, self.rate.2);
-        } else if self.rate.2 == 0.0 && self.rate.1 > 0.0 {
-            self.rate.2 = self.rate.0 as Real / self.rate.1;
-        }
+        self.rate.add(steps, dt);
         self.dirty = true;
         match result {
             Ok(RunStatus::Running) => {
@@ -349,10 +364,6 @@ impl Worker {
             }
         }
         self.collect_events();
-    }
-
-    fn step_chunk(&mut self) {
-        self.advance(None);
     }
 
     fn collect_events(&mut self) {
@@ -577,7 +588,6 @@ impl Worker {
             snap.status = self.status(run, phase);
         } else {
             snap.status = Status {
-                preset: self.preset.name.clone(),
                 material: self.preset.sample.material.clone(),
                 preparation: preparation_name(&self.preset.preparation).into(),
                 phase,
@@ -605,7 +615,6 @@ impl Worker {
         };
         let is_cycling = cycling(run);
         Status {
-            preset: self.preset.name.clone(),
             material: self.preset.sample.material.clone(),
             preparation: preparation_name(&self.preset.preparation).into(),
             stage: run
@@ -630,7 +639,7 @@ impl Worker {
             ru_limit,
             strain_limit,
             dt: sim.dt(),
-            steps_per_s: self.rate.2,
+            steps_per_s: self.rate.per_s,
             time: run.total_time(),
             steps: run.total_steps(),
             grains: sim.grains().len(),

@@ -1,7 +1,8 @@
-//! What a scene builds: gravity, walls, servo control, history, force-chain
-//! export and rendering. A scene builds only what it needs: a two-disk
-//! collision has no walls, servo or history; a headless run draws nothing
-//! and copies no force chains (only its final `sample.svg` draws them).
+//! What a scene builds: gravity, walls, servo control, history. A scene
+//! builds only what it needs: a two-disk collision has no walls, servo or
+//! history. Force-chain export and rendering belong to the console alone
+//! (`crate::live`); a headless run draws nothing and copies no force chains
+//! (only its final `sample.svg` draws them).
 
 use super::{Run, StageSpec};
 use crate::model::WallDrive;
@@ -18,11 +19,6 @@ pub struct Subsystems {
     pub servo: bool,
     /// History rows are recorded.
     pub history: bool,
-    /// Contact forces are copied out while running (only the console does,
-    /// while it shows force chains).
-    pub force_chains: bool,
-    /// Something draws while running (only the console).
-    pub rendering: bool,
 }
 
 impl Subsystems {
@@ -62,8 +58,6 @@ impl Subsystems {
             (self.walls, "walls"),
             (self.servo, "servo"),
             (self.history, "history"),
-            (self.force_chains, "force chains"),
-            (self.rendering, "rendering"),
         ];
         let on: Vec<&str> = all.iter().filter(|a| a.0).map(|a| a.1).collect();
         if on.is_empty() {

@@ -94,67 +94,64 @@ pub fn frame_loop<B: ratatui::backend::Backend>(
             return Ok(frames);
         }
         let wait = next.saturating_duration_since(Instant::now());
-        let Some(actions) = poll(wait)? else {
-            if Instant::now() < next {
-                continue;
-            }
-            return_frame(terminal, handle, app, &mut dirty, &mut frames)?;
-            next = Instant::now() + frame;
-            continue;
-        };
-        dirty = true;
-        for a in actions {
-            if app.show_help {
-                app.show_help = false;
-                continue;
-            }
-            match a {
-                Action::Quit => return Ok(frames),
-                Action::Send(c) => handle.send(c),
-                Action::ToggleChains => {
-                    app.show_chains = !app.show_chains;
-                    handle.send(Command::ForceChains(app.show_chains));
+        // Any input, a resize included, means a redraw.
+        if let Some(actions) = poll(wait)? {
+            dirty = true;
+            for a in actions {
+                if app.show_help {
+                    app.show_help = false;
+                    continue;
                 }
-                Action::Pan(x, y) => app.pan_by(x, y),
-                Action::Zoom(z) => app.zoom_by(z),
-                Action::ToggleHelp => app.show_help = true,
-                Action::Unbound => {}
+                match a {
+                    Action::Quit => return Ok(frames),
+                    Action::Send(c) => handle.send(c),
+                    Action::ToggleChains => {
+                        app.show_chains = !app.show_chains;
+                        handle.send(Command::ForceChains(app.show_chains));
+                    }
+                    Action::Pan(x, y) => app.pan_by(x, y),
+                    Action::Zoom(z) => app.zoom_by(z),
+                    Action::ToggleHelp => app.show_help = true,
+                    Action::Unbound => {}
+                }
             }
         }
         if Instant::now() >= next {
-            return_frame(terminal, handle, app, &mut dirty, &mut frames)?;
+            if draw_frame(terminal, handle, app, dirty)? {
+                frames += 1;
+            }
+            dirty = false;
             next = Instant::now() + frame;
         }
     }
 }
 
-/// One frame: the newest snapshot in, a redraw if anything changed.
-fn return_frame<B: ratatui::backend::Backend>(
+/// One frame: the newest snapshot in, a redraw if it or `dirty` changed
+/// anything. Returns whether it drew.
+fn draw_frame<B: ratatui::backend::Backend>(
     terminal: &mut Terminal<B>,
     handle: &live::WorkerHandle,
     app: &mut App,
-    dirty: &mut bool,
-    frames: &mut u64,
-) -> io::Result<()> {
-    match handle.snapshots.try_recv() {
+    dirty: bool,
+) -> io::Result<bool> {
+    let fresh = match handle.snapshots.try_recv() {
         Ok(Some(s)) => {
             app.absorb(s);
-            *dirty = true;
+            true
         }
-        Ok(None) => {}
+        Ok(None) => false,
         Err(_) => {
             app.worker_ended("the worker stopped; q quits".into());
-            *dirty = true;
+            true
         }
+    };
+    if !(dirty || fresh) {
+        return Ok(false);
     }
-    if *dirty {
-        terminal
-            .draw(|f| draw(f, app))
-            .map_err(|e| io::Error::other(e.to_string()))?;
-        *frames += 1;
-        *dirty = false;
-    }
-    Ok(())
+    terminal
+        .draw(|f| draw(f, app))
+        .map_err(|e| io::Error::other(e.to_string()))?;
+    Ok(true)
 }
 
 /// Runs the console on the terminal until the user quits, on `run` (built
@@ -162,9 +159,9 @@ fn return_frame<B: ratatui::backend::Backend>(
 pub fn run_on(
     cfg: WorkerConfig,
     run: Option<crate::protocol::Run>,
-    fps: f64,
     color: bool,
 ) -> Result<ConsoleReport, String> {
+    let fps = cfg.fps;
     let chains = cfg.chains;
     let hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
