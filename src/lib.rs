@@ -43,6 +43,7 @@ pub mod scene;
 pub mod shapes;
 pub mod sim;
 pub mod sweep;
+pub mod team;
 pub mod timestep;
 pub mod ui;
 

@@ -12,8 +12,8 @@
 //!    drives, move the walls; refresh the automatic time step when due;
 //! 5. `measure` — the periodic energy-balance check for instability.
 //!
-//! Stages 2 and 3 are the only parallel ones, back to back, so a thread pool
-//! has no serial gap to fall asleep in.
+//! Stages 2 and 3 are the only parallel ones; they run on a [`Team`] whose
+//! helpers spin between stages instead of falling asleep.
 
 use crate::contact::{law, law::LawParams, Contacts, Pair, WallCandidate};
 use crate::control::drive_walls;
@@ -26,6 +26,7 @@ use crate::model::{
 };
 use crate::params::{Params, TimeStep};
 use crate::scene::{GrainSpec, Scene};
+use crate::team::{Team, MAX_BLOCKS};
 use crate::timestep::TimeStepper;
 use std::time::{Duration, Instant};
 
@@ -104,7 +105,7 @@ pub struct Simulation {
     stepper: TimeStepper,
     guard: EnergyGuard,
     kinematic_list: Vec<u32>,
-    pool: Option<rayon::ThreadPool>,
+    team: Option<Team>,
     timers: StageTimers,
     rebuilds: u64,
     /// Whether this step rebuilt the neighbour list.
@@ -182,7 +183,7 @@ impl Simulation {
             .iter()
             .map(|k| k.r)
             .fold(Real::INFINITY, Real::min);
-        let pool = thread_pool(params.threads)?;
+        let team = team(params.threads)?;
         let kinematic_list = (0..grains.len() as u32)
             .filter(|&g| grains.kinematic[g as usize])
             .collect();
@@ -209,7 +210,7 @@ impl Simulation {
                 ..Default::default()
             },
             kinematic_list,
-            pool,
+            team,
             timers: StageTimers::default(),
             rebuilds: 0,
             rebuilt: false,
@@ -236,29 +237,12 @@ impl Simulation {
         self.run(1)
     }
 
-    /// Advances `n` steps, stopping at the first error. With threads and a
-    /// scene split into several blocks, the whole loop runs inside the pool.
+    /// Advances `n` steps, stopping at the first error.
     pub fn run(&mut self, n: u64) -> Result<(), SimError> {
-        let steps = |sim: &mut Simulation| -> Result<(), SimError> {
-            for _ in 0..n {
-                sim.advance()?;
-            }
-            Ok(())
-        };
-        // A scene of one block runs on the calling thread: entering an idle
-        // pool only costs time.
-        match self.pool.take() {
-            Some(pool) if self.contacts.blocks() == 1 => {
-                self.pool = Some(pool);
-                steps(self)
-            }
-            None => steps(self),
-            Some(pool) => {
-                let r = pool.install(|| steps(self));
-                self.pool = Some(pool);
-                r
-            }
+        for _ in 0..n {
+            self.advance()?;
         }
+        Ok(())
     }
 
     /// One step: the stages in order.
@@ -348,6 +332,7 @@ impl Simulation {
             self.params
                 .threads
                 .min(self.grains.len() / MIN_BLOCK_GRAINS)
+                .min(MAX_BLOCKS)
         } else {
             1
         };
@@ -368,8 +353,8 @@ impl Simulation {
             mu: self.params.mu,
             dt: self.dt,
         };
-        let parallel = self.contacts.blocks() > 1;
-        self.contacts.evaluate(&self.disks.kin, &law, parallel)
+        let team = self.team.as_ref().filter(|_| self.contacts.blocks() > 1);
+        self.contacts.evaluate(&self.disks.kin, &law, team)
     }
 
     /// Refreshes the automatic time step, from this step's contacts, for the
@@ -460,12 +445,11 @@ impl Simulation {
                 alpha: self.params.local_damping,
             },
             k_wall: self.params.k_wall,
-            parallel: self.contacts.blocks() > 1,
         };
+        let team = self.team.as_ref().filter(|_| self.contacts.blocks() > 1);
         let out = finish_blocks(
             &ctx,
-            0,
-            self.contacts.blocks(),
+            team,
             &mut self.grains.state,
             &mut self.disks.kin,
             &mut loads,
@@ -794,7 +778,7 @@ impl Simulation {
             place(&mut disks.kin[d], &grains.state[g], disks.offset[d]);
             disks.kin[d].p0 = c.build_pos[d];
         }
-        let pool = thread_pool(c.params.threads)?;
+        let team = team(c.params.threads)?;
         let kinematic_list = (0..grains.len() as u32)
             .filter(|&g| grains.kinematic[g as usize])
             .collect();
@@ -818,7 +802,7 @@ impl Simulation {
             stepper: TimeStepper::default(),
             guard: c.guard,
             kinematic_list,
-            pool,
+            team,
             timers: StageTimers::default(),
             rebuilds: c.rebuilds,
             rebuilt: false,
@@ -827,7 +811,10 @@ impl Simulation {
         sim.contacts.set_walls(&mut sim.fresh_walls, n);
         sim.contacts.loads.resize(n, Default::default());
         let blocks = if sim.params.threads > 1 {
-            sim.params.threads.min(sim.grains.len() / MIN_BLOCK_GRAINS)
+            sim.params
+                .threads
+                .min(sim.grains.len() / MIN_BLOCK_GRAINS)
+                .min(MAX_BLOCKS)
         } else {
             1
         };
@@ -959,14 +946,12 @@ fn push_grain(grains: &mut Grains, disks: &mut Disks, g: &CheckpointGrain, state
     grains.disk_start.push(disks.len() as u32);
 }
 
-/// A rayon pool for `threads` > 1 (none for one thread).
-fn thread_pool(threads: usize) -> Result<Option<rayon::ThreadPool>, InputError> {
+/// A team for `threads` > 1 (none for one thread).
+fn team(threads: usize) -> Result<Option<Team>, InputError> {
     if threads <= 1 {
         return Ok(None);
     }
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
+    Team::new(threads.min(MAX_BLOCKS))
         .map(Some)
         .map_err(|e| InputError::Scene(format!("cannot start {threads} threads: {e}")))
 }
@@ -981,7 +966,6 @@ struct BlockCtx<'a> {
     consts: GrainConsts<'a>,
     step: StepConsts,
     k_wall: Real,
-    parallel: bool,
 }
 
 /// What phase 2 found.
@@ -1002,37 +986,35 @@ impl BlockOut {
     }
 }
 
-/// Phase 2 over blocks `lo..hi`, splitting the grain states, disks, loads
-/// and wall forces at block boundaries, in parallel halves when asked. Each
-/// block is computed by the same code whatever the split, so results do not
-/// depend on the thread count.
+/// Phase 2 over all blocks, on the team when there is one. Each block is
+/// computed by the same code whatever the thread count.
 fn finish_blocks(
     ctx: &BlockCtx,
-    lo: usize,
-    hi: usize,
-    states: &mut [GrainState],
-    kin: &mut [DiskKin],
-    loads: &mut [crate::contact::DiskLoad],
-    wall_forces: &mut [(Vec2, Real)],
+    team: Option<&Team>,
+    mut states: &mut [GrainState],
+    mut kin: &mut [DiskKin],
+    mut loads: &mut [crate::contact::DiskLoad],
+    mut wall_forces: &mut [(Vec2, Real)],
 ) -> BlockOut {
-    if hi - lo == 1 {
-        return finish_block(ctx, lo, states, kin, loads, wall_forces);
-    }
-    let mid = (lo + hi) / 2;
-    let (a, m) = (ctx.contacts.block(lo), ctx.contacts.block(mid));
-    let (sa, sb) = states.split_at_mut(m.grains.start - a.grains.start);
-    let (ka, kb) = kin.split_at_mut(m.disks.start - a.disks.start);
-    let (la, lb) = loads.split_at_mut(m.disks.start - a.disks.start);
-    let (wa, wb) = wall_forces.split_at_mut(m.walls.start - a.walls.start);
-    let mut left = move || finish_blocks(ctx, lo, mid, sa, ka, la, wa);
-    let mut right = move || finish_blocks(ctx, mid, hi, sb, kb, lb, wb);
-    if ctx.parallel {
-        let (x, y) = rayon::join(left, right);
-        x.join(y)
-    } else {
-        let x = left();
-        x.join(right())
-    }
+    let parts = (0..ctx.contacts.blocks()).map(move |b| {
+        let r = ctx.contacts.block(b);
+        let (s, rest) = std::mem::take(&mut states).split_at_mut(r.grains.len());
+        states = rest;
+        let (k, rest) = std::mem::take(&mut kin).split_at_mut(r.disks.len());
+        kin = rest;
+        let (l, rest) = std::mem::take(&mut loads).split_at_mut(r.disks.len());
+        loads = rest;
+        let (w, rest) = std::mem::take(&mut wall_forces).split_at_mut(r.walls.len());
+        wall_forces = rest;
+        (s, k, l, w)
+    });
+    crate::team::blocks(
+        team,
+        parts,
+        |b, (s, k, l, w)| finish_block(ctx, b, s, k, l, w),
+        BlockOut::join,
+    )
+    .expect("at least one block")
 }
 
 /// Phase 2 of one block (the slices start at the block's first grain, disk

@@ -7,7 +7,13 @@ mod common;
 use grainlab::Simulation;
 
 fn run(threads: usize) -> Vec<u64> {
-    let mut sim = Simulation::new(common::settling_scene(1400, 9, threads)).unwrap();
+    // Enough grains for one parallel block per thread (2,048 grains each).
+    let mut sim = Simulation::new(common::settling_scene(6200, 9, threads)).unwrap();
+    assert_eq!(
+        sim.contacts().blocks(),
+        threads,
+        "the test must split the scene into one block per thread"
+    );
     sim.run(3000).unwrap();
     assert!(
         sim.rebuilds() > 3,

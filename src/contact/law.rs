@@ -42,23 +42,24 @@ pub fn coulomb_shear(hist: Real, vt: Real, ks: Real, dt: Real, cap: Real) -> Rea
     (hist + ks * dt * vt).clamp(-cap, cap)
 }
 
-/// Evaluates one disk–disk candidate pair. Updates its shear history (the
-/// torques follow from it by [`arm_torques`]) and returns the force on disk
-/// `i`.
-/// Pairs that do not overlap lose their history.
+/// Evaluates one disk–disk candidate pair, given its unit normal `n` (from
+/// `a` to `b`) and overlap `delta` (≤ 0 when apart). Updates its shear
+/// history (the torques follow from it by [`arm_torques`]) and returns the
+/// force on disk `i`. Pairs that do not overlap lose their history.
 #[inline(always)]
-pub fn disk_disk(pair: &mut Pair, a: &DiskKin, b: &DiskKin, law: &LawParams) -> PairForce {
-    let (dx, dy) = (b.p.x - a.p.x, b.p.y - a.p.y);
-    let dist2 = dx * dx + dy * dy;
-    let rsum = a.r + b.r;
-    if dist2 >= rsum * rsum {
+pub fn disk_disk(
+    pair: &mut Pair,
+    a: &DiskKin,
+    b: &DiskKin,
+    n: Vec2,
+    delta: Real,
+    law: &LawParams,
+) -> PairForce {
+    if delta <= 0.0 {
         pair.hist = 0.0;
         return PairForce::default();
     }
-    let dist = dist2.sqrt();
-    let inv = 1.0 / dist;
-    let (nx, ny) = (dx * inv, dy * inv);
-    let delta = rsum - dist;
+    let (nx, ny) = (n.x, n.y);
     // Arms from each disk centre to the contact point.
     let ri = a.r - 0.5 * delta;
     let rj = b.r - 0.5 * delta;
