@@ -100,7 +100,7 @@ pub fn integrate_grains(
             kd.p = s.pos;
             kd.v = s.vel;
             kd.w = s.omega;
-            worst = worst.max((kd.p - kd.p0).norm_squared());
+            worst = larger(worst, (kd.p - kd.p0).norm_squared());
         } else {
             if s.omega != 0.0 {
                 (s.sin, s.cos) = s.theta.sin_cos();
@@ -108,7 +108,7 @@ pub fn integrate_grains(
             for d in d0..d1 {
                 let kd = &mut kin[d - d_base];
                 place(kd, s, offset[d]);
-                worst = worst.max((kd.p - kd.p0).norm_squared());
+                worst = larger(worst, (kd.p - kd.p0).norm_squared());
             }
         }
         if !(s.pos.x + s.pos.y + s.vel.x + s.vel.y + s.omega + s.theta).is_finite()
@@ -118,6 +118,18 @@ pub fn integrate_grains(
         }
     }
     (bad, worst)
+}
+
+/// The larger of `a` and `b`, `a` when `b` is NaN (a non-finite grain is
+/// reported on its own). One instruction, where `f64::max`'s NaN rules make
+/// a chain of four on the loop's critical path.
+#[inline(always)]
+fn larger(a: Real, b: Real) -> Real {
+    if b > a {
+        b
+    } else {
+        a
+    }
 }
 
 /// Puts a disk at its place on its grain.
