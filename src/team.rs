@@ -91,8 +91,9 @@ impl Team {
             s.wake.notify_all();
         }
         let mine = catch_unwind(AssertUnwindSafe(|| job(0)));
+        let mut spins = 0u32;
         while s.pending.load(Ordering::Acquire) != 0 {
-            std::hint::spin_loop();
+            spin(&mut spins);
         }
         if let Err(p) = mine {
             resume_unwind(p);
@@ -145,6 +146,19 @@ fn helper(s: &Shared, m: usize) {
     }
 }
 
+/// One turn of a busy wait. Every 256th turn yields the core, so a team
+/// sharing cores with other busy threads (sweep jobs of several threads
+/// each, say) still lets the thread it waits for run.
+#[inline(always)]
+fn spin(spins: &mut u32) {
+    *spins = spins.wrapping_add(1);
+    if spins.is_multiple_of(256) {
+        std::thread::yield_now();
+    } else {
+        std::hint::spin_loop();
+    }
+}
+
 /// Waits until the epoch moves past `seen`: spins for [`SPIN`], then parks.
 fn wait(s: &Shared, seen: u64) -> u64 {
     let start = Instant::now();
@@ -154,8 +168,7 @@ fn wait(s: &Shared, seen: u64) -> u64 {
         if e != seen {
             return e;
         }
-        std::hint::spin_loop();
-        spins = spins.wrapping_add(1);
+        spin(&mut spins);
         if spins.is_multiple_of(1024) && start.elapsed() > SPIN {
             break;
         }
