@@ -13,6 +13,10 @@ use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+/// Helper threads are named this, then their member index. A helper's panic
+/// is caught and resumed in the thread that runs the team.
+pub const THREAD_PREFIX: &str = "grainlab-team-";
+
 /// How long an idle helper spins before it parks.
 pub const SPIN: Duration = Duration::from_micros(500);
 
@@ -60,7 +64,7 @@ impl Team {
             let s = shared.clone();
             helpers.push(
                 std::thread::Builder::new()
-                    .name(format!("grainlab-team-{m}"))
+                    .name(format!("{THREAD_PREFIX}{m}"))
                     .spawn(move || helper(&s, m))?,
             );
         }

@@ -165,9 +165,11 @@ pub fn run_on(
     let chains = cfg.chains;
     let hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        // The worker's panics are caught and shown in the console; any
-        // other leaves the console, so the terminal comes back first.
-        if std::thread::current().name() != Some(live::worker::THREAD) {
+        // The worker's panics (and its engine team's, which are resumed in
+        // the worker) are caught and shown in the console; any other leaves
+        // the console, so the terminal comes back first.
+        let name = std::thread::current().name().unwrap_or("").to_owned();
+        if name != live::worker::THREAD && !name.starts_with(crate::team::THREAD_PREFIX) {
             restore_terminal();
             hook(info);
         }
