@@ -328,20 +328,21 @@ impl Simulation {
             self.wall_build_pos = w.pos;
         }
         self.contacts.set_walls(&mut self.fresh_walls, n);
-        let blocks = if self.params.threads > 1 {
-            self.params
-                .threads
-                .min(self.grains.len() / MIN_BLOCK_GRAINS)
-                .min(MAX_BLOCKS)
-        } else {
-            1
-        };
-        self.contacts.set_blocks(blocks, &self.grains.disk_start);
+        self.set_blocks();
         for k in self.disks.kin.iter_mut() {
             k.p0 = k.p;
         }
         self.max_disp2 = 0.0;
         self.rebuilds += 1;
+    }
+
+    /// Cuts the grains into one parallel block per thread, each of at least
+    /// `MIN_BLOCK_GRAINS` grains (one block when single-threaded).
+    fn set_blocks(&mut self) {
+        let blocks = (self.grains.len() / MIN_BLOCK_GRAINS)
+            .min(self.params.threads)
+            .clamp(1, MAX_BLOCKS);
+        self.contacts.set_blocks(blocks, &self.grains.disk_start);
     }
 
     /// Returns whether some pair overlaps by more than its limit (the larger
@@ -810,15 +811,7 @@ impl Simulation {
         sim.contacts.merge_pairs(&mut sim.fresh_pairs, n);
         sim.contacts.set_walls(&mut sim.fresh_walls, n);
         sim.contacts.loads.resize(n, Default::default());
-        let blocks = if sim.params.threads > 1 {
-            sim.params
-                .threads
-                .min(sim.grains.len() / MIN_BLOCK_GRAINS)
-                .min(MAX_BLOCKS)
-        } else {
-            1
-        };
-        sim.contacts.set_blocks(blocks, &sim.grains.disk_start);
+        sim.set_blocks();
         Ok(sim)
     }
 
