@@ -212,8 +212,9 @@ impl Contacts {
     }
 
     /// Evaluates the contact law on every candidate pair and sums each
-    /// disk's pair loads in increasing pair order — on `parallel` blocks
-    /// when asked. Returns whether any overlap exceeds its pair's limit.
+    /// disk's pair loads in increasing pair order, block by block — on the
+    /// team when given one. Returns whether any overlap exceeds its pair's
+    /// limit.
     ///
     /// Each block scatters its pairs into its own disks. A pair touching a
     /// disk of a later block only marks that disk; [`Contacts::fix_boundary`]
