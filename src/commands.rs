@@ -339,15 +339,9 @@ fn read_outline_csv(path: &Path) -> Result<Outline, Fail> {
 
 /// `grainlab run`.
 pub fn run(preset_path: &Path, out: &Path, options: &RunOptions) -> Result<(), Fail> {
-    let RunOptions {
-        quiet,
-        checkpoint_every,
-        ref library,
-    } = *options;
-    let library = library.as_deref();
     use grainlab::io::preset::Preset;
     let (preset, preset_dir) = Preset::open(preset_path)?;
-    let lib = library::library_dir(library);
+    let lib = library::library_dir(options.library.as_deref());
     let run = preset.build(&lib, &preset_dir)?;
     std::fs::create_dir_all(out)
         .map_err(|e| Fail::Input(format!("{}: cannot create: {e}", out.display())))?;
@@ -362,23 +356,16 @@ pub fn run(preset_path: &Path, out: &Path, options: &RunOptions) -> Result<(), F
         &preset,
         &preset_path.display().to_string(),
         out,
-        quiet,
-        checkpoint_every,
+        options,
     )
 }
 
 /// `grainlab resume`.
 pub fn resume(dir: &Path, options: &RunOptions) -> Result<(), Fail> {
-    let RunOptions {
-        quiet,
-        checkpoint_every,
-        ref library,
-    } = *options;
-    let library = library.as_deref();
     use grainlab::io::preset::Preset;
     use grainlab::protocol::{Run, RunCheckpoint};
     let preset = Preset::read(&dir.join("preset.toml"))?;
-    let lib = library::library_dir(library);
+    let lib = library::library_dir(options.library.as_deref());
     let ck = dir.join("checkpoint.json");
     let text = std::fs::read_to_string(&ck).map_err(|e| {
         Fail::Input(format!(
@@ -394,8 +381,7 @@ pub fn resume(dir: &Path, options: &RunOptions) -> Result<(), Fail> {
         &preset,
         &dir.join("preset.toml").display().to_string(),
         dir,
-        quiet,
-        checkpoint_every,
+        options,
     )
 }
 
@@ -404,9 +390,13 @@ fn drive(
     preset: &grainlab::io::preset::Preset,
     preset_path: &str,
     out: &Path,
-    quiet: bool,
-    checkpoint_every: Option<u64>,
+    options: &RunOptions,
 ) -> Result<(), Fail> {
+    let RunOptions {
+        quiet,
+        checkpoint_every,
+        ..
+    } = *options;
     use grainlab::io::output;
     use grainlab::protocol::Status;
     let t0 = std::time::Instant::now();
