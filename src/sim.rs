@@ -26,7 +26,7 @@ use crate::model::{
 };
 use crate::params::{Params, TimeStep};
 use crate::scene::{GrainSpec, Scene};
-use crate::team::{Team, MAX_BLOCKS};
+use crate::team::{take_front, Team, MAX_BLOCKS};
 use crate::timestep::TimeStepper;
 use std::time::{Duration, Instant};
 
@@ -183,7 +183,6 @@ impl Simulation {
             .iter()
             .map(|k| k.r)
             .fold(Real::INFINITY, Real::min);
-        let team = team(params.threads)?;
         let kinematic_list = (0..grains.len() as u32)
             .filter(|&g| grains.kinematic[g as usize])
             .collect();
@@ -210,7 +209,7 @@ impl Simulation {
                 ..Default::default()
             },
             kinematic_list,
-            team,
+            team: None,
             timers: StageTimers::default(),
             rebuilds: 0,
             rebuilt: false,
@@ -225,6 +224,7 @@ impl Simulation {
         }
         sim.contacts.loads.resize(n_disks, Default::default());
         sim.rebuild();
+        sim.team = team(sim.contacts.blocks())?;
         sim.dt = match params.dt {
             TimeStep::Fixed(dt) => dt,
             TimeStep::Auto { factor, .. } => factor * sim.critical_step().0,
@@ -354,8 +354,8 @@ impl Simulation {
             mu: self.params.mu,
             dt: self.dt,
         };
-        let team = self.team.as_ref().filter(|_| self.contacts.blocks() > 1);
-        self.contacts.evaluate(&self.disks.kin, &law, team)
+        self.contacts
+            .evaluate(&self.disks.kin, &law, self.team.as_ref())
     }
 
     /// Refreshes the automatic time step, from this step's contacts, for the
@@ -447,10 +447,9 @@ impl Simulation {
             },
             k_wall: self.params.k_wall,
         };
-        let team = self.team.as_ref().filter(|_| self.contacts.blocks() > 1);
         let out = finish_blocks(
             &ctx,
-            team,
+            self.team.as_ref(),
             &mut self.grains.state,
             &mut self.disks.kin,
             &mut loads,
@@ -779,7 +778,6 @@ impl Simulation {
             place(&mut disks.kin[d], &grains.state[g], disks.offset[d]);
             disks.kin[d].p0 = c.build_pos[d];
         }
-        let team = team(c.params.threads)?;
         let kinematic_list = (0..grains.len() as u32)
             .filter(|&g| grains.kinematic[g as usize])
             .collect();
@@ -803,7 +801,7 @@ impl Simulation {
             stepper: TimeStepper::default(),
             guard: c.guard,
             kinematic_list,
-            team,
+            team: None,
             timers: StageTimers::default(),
             rebuilds: c.rebuilds,
             rebuilt: false,
@@ -812,6 +810,7 @@ impl Simulation {
         sim.contacts.set_walls(&mut sim.fresh_walls, n);
         sim.contacts.loads.resize(n, Default::default());
         sim.set_blocks();
+        sim.team = team(sim.contacts.blocks())?;
         Ok(sim)
     }
 
@@ -939,14 +938,16 @@ fn push_grain(grains: &mut Grains, disks: &mut Disks, g: &CheckpointGrain, state
     grains.disk_start.push(disks.len() as u32);
 }
 
-/// A team for `threads` > 1 (none for one thread).
-fn team(threads: usize) -> Result<Option<Team>, InputError> {
-    if threads <= 1 {
+/// A team of one member per parallel block (none for one block: a scene
+/// too small to split starts no thread). The block count is fixed for the
+/// life of a simulation: it follows the grain count and `threads`.
+fn team(blocks: usize) -> Result<Option<Team>, InputError> {
+    if blocks <= 1 {
         return Ok(None);
     }
-    Team::new(threads.min(MAX_BLOCKS))
+    Team::new(blocks)
         .map(Some)
-        .map_err(|e| InputError::Scene(format!("cannot start {threads} threads: {e}")))
+        .map_err(|e| InputError::Scene(format!("cannot start {blocks} threads: {e}")))
 }
 
 /// What phase 2 reads.
@@ -991,15 +992,12 @@ fn finish_blocks(
 ) -> BlockOut {
     let parts = (0..ctx.contacts.blocks()).map(move |b| {
         let r = ctx.contacts.block(b);
-        let (s, rest) = std::mem::take(&mut states).split_at_mut(r.grains.len());
-        states = rest;
-        let (k, rest) = std::mem::take(&mut kin).split_at_mut(r.disks.len());
-        kin = rest;
-        let (l, rest) = std::mem::take(&mut loads).split_at_mut(r.disks.len());
-        loads = rest;
-        let (w, rest) = std::mem::take(&mut wall_forces).split_at_mut(r.walls.len());
-        wall_forces = rest;
-        (s, k, l, w)
+        (
+            take_front(&mut states, r.grains.len()),
+            take_front(&mut kin, r.disks.len()),
+            take_front(&mut loads, r.disks.len()),
+            take_front(&mut wall_forces, r.walls.len()),
+        )
     });
     crate::team::blocks(
         team,

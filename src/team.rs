@@ -192,6 +192,14 @@ fn wait(s: &Shared, seen: u64) -> u64 {
 /// Most blocks a stage is cut into.
 pub const MAX_BLOCKS: usize = 16;
 
+/// Cuts the first `n` elements off `rest`, which keeps the others: how a
+/// stage hands each block its part of a per-disk or per-pair array.
+pub fn take_front<'a, T>(rest: &mut &'a mut [T], n: usize) -> &'a mut [T] {
+    let (front, back) = std::mem::take(rest).split_at_mut(n);
+    *rest = back;
+    front
+}
+
 /// Runs `work(b, part)` on each of the (at most [`MAX_BLOCKS`]) `parts` of
 /// a stage, block `b`, and folds the results in block order with `join`.
 /// With a team, member `m` takes blocks `m`, `m + members`, …; without one,

@@ -7,7 +7,7 @@ pub mod law;
 
 use crate::math::{Real, Vec2};
 use crate::model::DiskKin;
-use crate::team::Team;
+use crate::team::{take_front, Team};
 use law::LawParams;
 
 /// A candidate pair of disks `i < j` of different grains, with its history.
@@ -233,16 +233,10 @@ impl Contacts {
         let parts = (0..nb).map(move |b| {
             let np = (bp[b + 1] - bp[b]) as usize;
             let nd = (bd[b + 1] - bd[b]) as usize;
-            let (p, rest) = std::mem::take(&mut pairs).split_at_mut(np);
-            pairs = rest;
-            let (f, rest) = std::mem::take(&mut forces).split_at_mut(np);
-            forces = rest;
-            let (l, rest) = std::mem::take(&mut loads).split_at_mut(nd);
-            loads = rest;
             (
-                p,
-                f,
-                l,
+                take_front(&mut pairs, np),
+                take_front(&mut forces, np),
+                take_front(&mut loads, nd),
                 boundary.next().expect("one boundary list per block"),
             )
         });
