@@ -28,8 +28,8 @@ pub enum Command {
         #[arg(long)]
         quick: bool,
         /// Only this study.
-        #[arg(long, value_parser = ["timestep", "clumps", "rate"])]
-        study: Option<String>,
+        #[arg(long, value_enum)]
+        study: Option<Study>,
         /// Shape library directory.
         #[arg(long)]
         library: Option<PathBuf>,
@@ -173,8 +173,8 @@ pub struct SweepArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Run only every N-th job, starting at the K-th: `K/N` (cluster arrays).
-    #[arg(long, default_value = "1/1")]
-    pub shard: String,
+    #[arg(long, default_value = "1/1", value_parser = parse_shard)]
+    pub shard: Shard,
     /// Jobs at a time (default: the number of cores).
     #[arg(long)]
     pub jobs: Option<usize>,
@@ -216,6 +216,45 @@ pub struct UiArgs {
     /// 120×40 (no terminal needed).
     #[arg(long, value_name = "SECONDS")]
     pub bench: Option<f64>,
+}
+
+/// One of the accuracy studies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Study {
+    /// The time-step factor and bound.
+    Timestep,
+    /// Disks per clump.
+    Clumps,
+    /// The loading rate of cyclic shear.
+    Rate,
+}
+
+impl Study {
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Study::Timestep => "timestep",
+            Study::Clumps => "clumps",
+            Study::Rate => "rate",
+        }
+    }
+}
+
+/// `--shard K/N`: the K-th of N shards, 1 ≤ K ≤ N.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Which shard, from 1.
+    pub k: usize,
+    /// How many.
+    pub n: usize,
+}
+
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    s.split_once('/')
+        .and_then(|(k, n)| Some((k.trim().parse().ok()?, n.trim().parse().ok()?)))
+        .filter(|&(k, n)| n >= 1 && (1..=n).contains(&k))
+        .map(|(k, n)| Shard { k, n })
+        .ok_or_else(|| format!("`{s}`: expected K/N with 1 <= K <= N"))
 }
 
 fn parse_fps(s: &str) -> Result<f64, String> {

@@ -3,7 +3,6 @@
 
 mod cli;
 mod commands;
-mod console;
 
 use clap::Parser;
 use commands::Fail;
@@ -11,35 +10,40 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();
-    let command = args.command.unwrap_or(cli::Command::Ui(cli::UiArgs {
-        fps: 15.0,
-        save_dir: "grainlab-snapshots".into(),
-        ..cli::UiArgs::default()
-    }));
+    // No subcommand: the console, with clap's own defaults.
+    let command = args.command.unwrap_or_else(|| {
+        cli::Cli::parse_from(["grainlab", "ui"])
+            .command
+            .expect("`ui` is a subcommand")
+    });
     let result = match command {
-        cli::Command::Ui(a) => console::ui(a),
-        cli::Command::Presets { speed, library } => commands::presets(speed, library.as_deref()),
+        cli::Command::Ui(a) => commands::ui::ui(a),
+        cli::Command::Presets { speed, library } => {
+            commands::presets::presets(speed, library.as_deref())
+        }
         cli::Command::Accuracy {
             out,
             quick,
             study,
             library,
-        } => commands::accuracy(&out, quick, study.as_deref(), library.as_deref()),
+        } => commands::accuracy::accuracy(&out, quick, study, library.as_deref()),
         cli::Command::Bench {
             packing,
             steps,
             warmup,
             threads,
             json,
-        } => commands::bench(&packing, steps, warmup, threads as usize, json),
-        cli::Command::Sweep(a) => commands::sweep(a),
-        cli::Command::Shapes { library, action } => commands::shapes(library.as_deref(), action),
+        } => commands::bench::bench(&packing, steps, warmup, threads as usize, json),
+        cli::Command::Sweep(a) => commands::sweep::sweep(a),
+        cli::Command::Shapes { library, action } => {
+            commands::shapes::shapes(library.as_deref(), action)
+        }
         cli::Command::Run {
             preset,
             out,
             options,
-        } => commands::run(&preset, &out, &options),
-        cli::Command::Resume { dir, options } => commands::resume(&dir, &options),
+        } => commands::run::run(&preset, &out, &options),
+        cli::Command::Resume { dir, options } => commands::run::resume(&dir, &options),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -190,9 +190,15 @@ impl Params {
         }
         match self.dt {
             TimeStep::Auto { factor, .. } => {
-                positive("dt.factor", factor, "fraction of the critical step")?
+                if !(factor.is_finite() && factor > 0.0 && factor <= 2.0) {
+                    return Err(InputError::range(
+                        "dt.factor",
+                        factor,
+                        "must be in (0, 2] (fraction of the critical step)",
+                    ));
+                }
             }
-            TimeStep::Fixed(dt) => positive("dt", dt, "s")?,
+            TimeStep::Fixed(dt) => positive("dt.fixed", dt, "s")?,
         }
         if self.dt_refresh == 0 {
             return Err(InputError::range("dt_refresh", 0, "must be >= 1 (steps)"));

@@ -8,8 +8,10 @@
 use crate::error::InputError;
 use crate::io::figures::{plot, Series};
 use crate::io::output::write_atomic;
-use crate::io::preset::{OutputSpec, Preset, SampleSpec};
+use crate::io::preset::{OutputSpec, PreparationSpec, Preset, SampleSpec};
+use crate::io::run_dir::{self, Extras, RunLabel};
 use crate::math::Real;
+use crate::protocol::stages::cyclic::Cyclic;
 use crate::protocol::StageSpec;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -108,7 +110,7 @@ impl SweepSpec {
                 .map_err(|e| bad(format!("job {}: {e}", j.key)))?;
         }
         for p in &s.preparations {
-            if Preset::preparation_named(p).is_none() {
+            if PreparationSpec::named(p).is_none() {
                 return Err(bad(format!(
                     "preparations: `{p}` is not pluviation or compaction"
                 )));
@@ -131,20 +133,13 @@ impl SweepSpec {
                             height: self.size,
                             ..SampleSpec::default()
                         };
-                        let stage = StageSpec::Cyclic {
+                        let stage = StageSpec::Cyclic(Cyclic {
                             csr,
                             max_cycles: self.max_cycles,
-                            ru_limit: 0.9,
-                            strain_limit: 0.15,
-                            inertial: 1e-3,
-                            min_speed: 0.05,
-                        };
-                        let prep = Preset::preparation_named(p).unwrap_or(
-                            crate::io::preset::PreparationSpec::Pluviation {
-                                damping: 0.3,
-                                ubf: 1e-2,
-                            },
-                        );
+                            ..Cyclic::default()
+                        });
+                        let prep = PreparationSpec::named(p)
+                            .expect("sweep files name pluviation or compaction");
                         let preset = Preset::new(
                             key.clone(),
                             seed,
@@ -194,29 +189,19 @@ pub fn run_job(job: &Job, dir: &Path, library: &Path) -> Result<(), String> {
         Ok(_) => "finished".to_string(),
         Err(e) => format!("failed: {e}"),
     };
-    let io =
-        |name: &str, text: &str| write_atomic(&dir.join(name), text).map_err(|e| e.to_string());
-    io("history.csv", &crate::io::output::history_csv(&run))?;
-    io(
-        "preset.toml",
-        &toml::to_string(&job.preset).map_err(|e| e.to_string())?,
-    )?;
-    io(
-        "stress_path.svg",
-        &crate::io::figures::stress_path(run.history(), &job.key, run.p0()),
-    )?;
-    let summary = crate::io::output::summary(
-        &run,
-        &job.key,
-        &job.key,
-        job.seed,
-        &status,
-        t0.elapsed().as_secs_f64(),
-    );
-    io(
-        "summary.json",
-        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
-    )?;
+    let preset_text = toml::to_string(&job.preset).map_err(|e| e.to_string())?;
+    let label = RunLabel {
+        name: &job.key,
+        preset_path: &job.key,
+        seed: job.seed,
+        status: &status,
+        wall_s: t0.elapsed().as_secs_f64(),
+    };
+    let extras = Extras {
+        preset_text: Some(&preset_text),
+        ..Extras::of(&job.preset.output)
+    };
+    run_dir::write(dir, &run, label, extras)?;
     result.map(|_| ()).map_err(|e| e.to_string())
 }
 
@@ -278,17 +263,13 @@ pub fn collect(dirs: &[PathBuf]) -> Vec<Outcome> {
             let Ok(preset) = toml::from_str::<Preset>(&p) else {
                 continue;
             };
-            let prep = match preset.preparation {
-                crate::io::preset::PreparationSpec::Pluviation { .. } => "pluviation",
-                crate::io::preset::PreparationSpec::Compaction { .. } => "compaction",
-                crate::io::preset::PreparationSpec::Packing { .. } => "packing",
-            };
+            let prep = preset.preparation.name();
             let csr = preset
                 .stages
                 .iter()
                 .find_map(|s| {
-                    if let StageSpec::Cyclic { csr, .. } = s {
-                        Some(*csr)
+                    if let StageSpec::Cyclic(c) = s {
+                        Some(c.csr)
                     } else {
                         None
                     }

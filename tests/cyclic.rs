@@ -8,6 +8,7 @@
 //! * A CSR change takes effect at the next reversal and is in the history.
 
 use grainlab::io::preset::Preset;
+use grainlab::protocol::{Criterion, RunEvent};
 use grainlab::protocol::{Run, Status};
 use std::path::Path;
 
@@ -57,7 +58,8 @@ fn constant_area_reversals_at_tau_cyc_and_half_cycles() {
         assert!((area - 1.0).abs() < 1e-6, "area drift {:.2e}", area - 1.0);
     }
     assert_eq!(
-        l.criterion, "none",
+        l.criterion,
+        Criterion::NotLiquefied,
         "a dense, frictional sample carries CSR 0.05 for 2 cycles"
     );
     {
@@ -93,7 +95,7 @@ fn elastic_limit_keeps_ru_near_zero() {
         .map(|h| h.r_u.abs())
         .fold(0.0, f64::max);
     println!("elastic limit: {:?}; largest |R_u| {worst:.4}", l.criterion);
-    assert_eq!(l.criterion, "none");
+    assert_eq!(l.criterion, Criterion::NotLiquefied);
     assert!(worst < 0.05, "R_u stays near 0: {worst}");
 }
 
@@ -103,7 +105,7 @@ fn csr_beyond_strength_ends_by_strain() {
     r.run_to_end().unwrap();
     let l = r.liquefaction().unwrap();
     println!("CSR 1.5: {:?} after {} cycles", l.criterion, l.cycles);
-    assert_eq!(l.criterion, "strain");
+    assert_eq!(l.criterion, Criterion::Strain);
     assert!(l.cycles <= 1.0);
 }
 
@@ -134,6 +136,9 @@ fn csr_change_applies_at_the_next_reversal() {
             r.history().iter().any(|h| h.csr == 0.08),
             "recorded in the history"
         );
-        assert!(r.events().iter().any(|e| e.contains("CSR 0.050 -> 0.080")));
+        assert!(r.events().iter().any(|e| matches!(
+            e,
+            RunEvent::CsrApplied { from, to, .. } if *from == 0.05 && *to == 0.08
+        )));
     }
 }

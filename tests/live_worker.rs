@@ -108,6 +108,7 @@ fn row(step: u64) -> HistoryRow {
         ke: 0.0,
         dt: 0.0,
         csr: 0.0,
+        ..HistoryRow::default()
     }
 }
 
@@ -375,7 +376,7 @@ fn failures_are_shown_not_lost() {
     let dir = tempfile::tempdir().unwrap();
     // Twice the critical time step blows up within steps.
     let h = live::spawn(config(
-        preset("[engine]\ndt_factor = 2.0", false),
+        preset("[engine]\ndt = { factor = 2.0 }", false),
         false,
         dir.path(),
     ));

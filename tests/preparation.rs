@@ -8,7 +8,8 @@
 
 use grainlab::prep::build::{self, Orientation};
 use grainlab::prep::psd::{area_quantile, SizeDistribution};
-use grainlab::protocol::{Run, StageSpec};
+use grainlab::protocol::stages::pluviate::Pluviate;
+use grainlab::protocol::{recipe, Run, StageSpec};
 use grainlab::shapes::library;
 use grainlab::{Params, Scene};
 use std::f64::consts::PI;
@@ -44,9 +45,13 @@ fn size_distribution_of_a_paper_sample() {
 fn conversion_keeps_areas_and_its_overlaps_relax() {
     let m = library::load(lib(), "ottawa_angular").unwrap();
     let psd = SizeDistribution::default();
-    // Circles at e = 0.3 in a 3 mm box, full size (they overlap nothing).
-    let (circles, walls) = build::box_of_circles(&psd, 3e-3, 3e-3, 0.3, 1.0 / 1.5, 4);
-    let full: Vec<_> = circles.iter().map(|&(p, d)| (p, d * 1.5)).collect();
+    // Circles at e = 0.3 in a 3 mm box, placed as the compaction recipe
+    // places them (they overlap nothing), then at full size.
+    let (circles, walls) = build::box_of_circles(&psd, 3e-3, 3e-3, 0.3, recipe::PLACE_SCALE, 4);
+    let full: Vec<_> = circles
+        .iter()
+        .map(|&(p, d)| (p, d / recipe::PLACE_SCALE))
+        .collect();
     let grains = build::convert(&full, Some(&m), Orientation::Random, 4);
     for (g, (_, d)) in grains.iter().zip(&full) {
         let want = PI * d * d / 4.0;
@@ -68,23 +73,9 @@ fn conversion_keeps_areas_and_its_overlaps_relax() {
         grains: circles_only,
         walls: Some(walls),
     };
-    let stages = vec![
-        StageSpec::Grow {
-            from: 1.0 / 1.5,
-            steps: 6,
-            relax_steps: 3000,
-        },
-        StageSpec::Convert,
-        StageSpec::Grow {
-            from: 0.6,
-            steps: 8,
-            relax_steps: 3000,
-        },
-        StageSpec::Relax {
-            ubf: 1e-3,
-            max_steps: 100_000,
-        },
-    ];
+    // The compaction recipe's growth, conversion and relaxation.
+    let mut stages = recipe::circle_growth();
+    stages.extend(recipe::conversion());
     let mut run = Run::new(scene, stages, Some(m), Orientation::Random, 4, 200, false).unwrap();
     // Bounded energy: the engine's energy balance (kinetic + elastic never
     // above twice the stored energy plus external work) held at every check,
@@ -119,12 +110,11 @@ fn pluviation_switches_gravity_off_afterwards() {
         grainlab::Vec2::zeros(),
         "no gravity unless a stage asks"
     );
-    let stages = vec![StageSpec::Pluviate {
+    let stages = vec![StageSpec::Pluviate(Pluviate {
         height: 2.5e-3,
-        damping: 0.3,
-        ubf: 1e-2,
         max_steps: 2_000_000,
-    }];
+        ..Pluviate::default()
+    })];
     let mut run = Run::new(scene, stages, Some(m), Orientation::Random, 2, 1000, false).unwrap();
     run.run_to_end().unwrap();
     assert_eq!(run.sim().params().gravity, grainlab::Vec2::zeros());

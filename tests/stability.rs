@@ -13,7 +13,7 @@ mod common;
 use grainlab::measure::wall_stresses;
 use grainlab::model::{Servo, WallDrive, Walls};
 use grainlab::prep::build::Orientation;
-use grainlab::protocol::{Run, StageSpec};
+use grainlab::protocol::{recipe, Run};
 use grainlab::{GrainSpec, Params, Scene, Simulation, Vec2};
 
 /// Servo-consolidates a scene to 20 kPa; returns the simulation.
@@ -202,17 +202,7 @@ fn half_radius_overlaps_relax() {
     }
     // The preparation's way, as after a shape conversion: shrink to 60 %
     // about each grain's centre and grow back in steps, relaxing each.
-    let stages = vec![
-        StageSpec::Grow {
-            from: 0.6,
-            steps: 8,
-            relax_steps: 3000,
-        },
-        StageSpec::Relax {
-            ubf: 1e-3,
-            max_steps: 200_000,
-        },
-    ];
+    let stages = recipe::regrowth();
     let mut run = Run::new(scene, stages, None, Orientation::Random, 1, 1000, false).unwrap();
     run.run_to_end().expect("relaxes without instability");
     bounded(run.sim());

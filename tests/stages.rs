@@ -93,7 +93,10 @@ fn an_unstable_run_exits_one_and_keeps_its_outputs() {
     let d = std::env::temp_dir().join(format!("grainlab-fail-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
-    let preset = BY_HAND.replace("[preparation]", "[engine]\ndt_factor = 2.0\n[preparation]");
+    let preset = BY_HAND.replace(
+        "[preparation]",
+        "[engine]\ndt = { factor = 2.0 }\n[preparation]",
+    );
     std::fs::write(d.join("p.toml"), preset).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_grainlab"))
         .args([

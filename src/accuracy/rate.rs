@@ -6,7 +6,7 @@
 use super::sample::{self, Start};
 use super::{AccuracyError, Options, Row, Study};
 use crate::math::Real;
-use crate::protocol::StageSpec;
+use crate::protocol::stages::cyclic::Cyclic;
 use std::time::Instant;
 
 /// Cyclic stress ratio of the study.
@@ -15,10 +15,13 @@ pub const CSR: Real = 0.05;
 /// `(p' at each reversal, R_u at the end, wall s)` at inertial number `i`.
 fn cycle(start: &Start, i: Real, cycles: Real) -> Result<(Vec<Real>, Real, f64), AccuracyError> {
     let mut run = start.restore()?;
-    let spec: StageSpec = toml::from_str(&format!(
-        "kind = \"cyclic\"\ncsr = {CSR}\nmax_cycles = {cycles}\ninertial = {i}\nru_limit = 1.0"
-    ))
-    .expect("the cyclic stage parses");
+    let spec = Cyclic {
+        csr: CSR,
+        max_cycles: cycles,
+        inertial: i,
+        ru_limit: 1.0,
+        ..Cyclic::default()
+    };
     run.queue_cycling(spec)
         .map_err(|m| crate::protocol::RunError::Stage {
             stage: "cyclic".into(),

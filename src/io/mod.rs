@@ -1,8 +1,11 @@
-//! Files in and out: packings (SPEC §8).
+//! Files in and out: packings (SPEC §8), outlines, presets, the run
+//! directory and its figures.
 
 pub mod figures;
+pub mod outline_csv;
 pub mod output;
 pub mod packing;
 pub mod preset;
+pub mod run_dir;
 
 pub use packing::Packing;

@@ -178,6 +178,6 @@ pub fn summary(
         "wall_stresses": WallSide::ALL.iter().zip(stresses).map(|(w, s)| (w.name(), s)).collect::<std::collections::BTreeMap<_, _>>(),
         "stages": run.results(),
         "liquefaction": run.liquefaction(),
-        "events": run.events(),
+        "events": run.events().iter().filter(|e| e.in_summary()).map(|e| e.to_string()).collect::<Vec<_>>(),
     })
 }

@@ -7,11 +7,12 @@
 use super::command::{Command, Preparation};
 use super::latest::{self, LatestReceiver, LatestSender};
 use super::snapshot::{self, Event, EventKind, Phase, Shapes, Snapshot, Status};
-use crate::io::output::{sample_svg, write_atomic};
 use crate::io::preset::{PreparationSpec, Preset};
+use crate::io::run_dir::{self, Extras, RunLabel};
 use crate::math::Real;
 use crate::measure;
-use crate::protocol::{Run, StageSpec, Status as RunStatus};
+use crate::protocol::stages::cyclic::Cyclic;
+use crate::protocol::{Run, RunEvent, StageSpec, Status as RunStatus};
 use crate::shapes::library::MATERIALS;
 use crossbeam_channel::{unbounded, Receiver, RecvTimeoutError, Sender};
 use std::path::PathBuf;
@@ -153,14 +154,11 @@ struct Worker {
     paused: bool,
     phase: Phase,
     chains: bool,
-    /// CSR cycling starts with (or the one pending while cycling).
-    csr: Real,
     events: Vec<Event>,
     sent_rows: usize,
     sent_events: usize,
-    shape_key: Option<(usize, usize, u64)>,
-    reversals: Real,
-    ended: bool,
+    /// The run generation whose shapes were last sent.
+    shape_key: Option<u64>,
     dirty: bool,
     last_publish: Option<Instant>,
     chunk: u64,
@@ -190,24 +188,16 @@ impl Rate {
     }
 }
 
-/// The cyclic stage a preset asks for, or the paper's defaults at CSR 0.16.
-fn cyclic_template(preset: &Preset) -> StageSpec {
+/// The cyclic stage a preset asks for, or the defaults (the paper's CSR 0.16).
+fn cyclic_template(preset: &Preset) -> Cyclic {
     preset
         .stages
         .iter()
-        .find(|s| matches!(s, StageSpec::Cyclic { .. }))
-        .cloned()
-        .unwrap_or_else(|| {
-            toml::from_str("kind = \"cyclic\"\ncsr = 0.16")
-                .expect("the default cyclic stage parses")
+        .find_map(|s| match s {
+            StageSpec::Cyclic(c) => Some(c.clone()),
+            _ => None,
         })
-}
-
-fn stage_csr(s: &StageSpec) -> Real {
-    match s {
-        StageSpec::Cyclic { csr, .. } => *csr,
-        _ => 0.16,
-    }
+        .unwrap_or_default()
 }
 
 impl Worker {
@@ -219,7 +209,6 @@ impl Worker {
     ) -> Worker {
         let preset = cfg.preset.clone();
         let mut w = Worker {
-            csr: stage_csr(&cyclic_template(&preset)),
             paused: cfg.paused,
             chains: cfg.chains,
             cfg,
@@ -233,8 +222,6 @@ impl Worker {
             sent_rows: 0,
             sent_events: 0,
             shape_key: None,
-            reversals: 0.0,
-            ended: false,
             dirty: true,
             last_publish: None,
             chunk: 100,
@@ -258,7 +245,7 @@ impl Worker {
         format!(
             "{what}: {}, {}, {} grains",
             self.preset.sample.material,
-            preparation_name(&self.preset.preparation),
+            self.preset.preparation.name(),
             run.sim().grains().len()
         )
     }
@@ -276,10 +263,13 @@ impl Worker {
         self.sent_rows = 0;
         self.sent_events = 0;
         self.shape_key = None;
-        self.reversals = 0.0;
-        self.ended = false;
+        // A CSR asked for and not yet used carries over to the new sample.
+        let carried = self.run.as_ref().and_then(Run::pending_csr);
         match self.preset.build(&self.cfg.library, &self.cfg.preset_dir) {
-            Ok(run) => {
+            Ok(mut run) => {
+                if let Some(c) = carried {
+                    run.set_csr(c);
+                }
                 let text = self.describe("new sample", &run);
                 self.run = Some(run);
                 self.phase = Phase::Running;
@@ -358,10 +348,8 @@ impl Worker {
             }
             Ok(RunStatus::WaitingForIncrement) => self.phase = Phase::WaitingForIncrement,
             Ok(RunStatus::Finished) => self.phase = Phase::Finished,
-            Err(e) => {
-                self.phase = Phase::Failed;
-                self.info(EventKind::Error, format!("run stopped: {e}"));
-            }
+            // The run reports its failure as an event.
+            Err(_) => self.phase = Phase::Failed,
         }
         self.collect_events();
     }
@@ -370,52 +358,20 @@ impl Worker {
         let Some(run) = self.run.as_ref() else {
             return;
         };
-        let mut new = Vec::new();
-        for e in &run.events()[self.sent_events..] {
-            let kind = if e.contains("CSR") {
-                EventKind::Info
-            } else {
-                EventKind::Stage
+        for e in &run.events()[self.sent_events.min(run.events().len())..] {
+            let kind = match e {
+                RunEvent::CsrPending { .. } | RunEvent::CsrApplied { .. } => EventKind::Info,
+                RunEvent::Reversal { .. } => EventKind::Reversal,
+                RunEvent::Liquefied { .. } => EventKind::Liquefaction,
+                RunEvent::Failed { .. } => EventKind::Error,
+                _ => EventKind::Stage,
             };
-            new.push(Event {
+            self.events.push(Event {
                 kind,
-                text: e.clone(),
+                text: e.to_string(),
             });
         }
         self.sent_events = run.events().len();
-        let cycles = run.cycles();
-        if cycling(run) && cycles > self.reversals {
-            self.reversals = cycles;
-            let row = run.measure_now();
-            new.push(Event {
-                kind: EventKind::Reversal,
-                text: format!(
-                    "reversal {}: N = {:.1}, R_u = {:.3}, gamma = {:.2} %",
-                    (cycles * 2.0) as u64,
-                    cycles,
-                    row.r_u,
-                    row.gamma * 100.0
-                ),
-            });
-        }
-        if let (false, Some(l)) = (self.ended, run.liquefaction()) {
-            self.ended = true;
-            let text = match l.criterion.as_str() {
-                "none" => format!(
-                    "no liquefaction within {:.1} cycles at CSR {:.3}",
-                    l.cycles, l.csr
-                ),
-                c => format!(
-                    "liquefied ({c} criterion) after N = {:.1} cycles at CSR {:.3}",
-                    l.cycles, l.csr
-                ),
-            };
-            new.push(Event {
-                kind: EventKind::Liquefaction,
-                text,
-            });
-        }
-        self.events.append(&mut new);
     }
 
     fn handle(&mut self, c: Command) {
@@ -439,7 +395,7 @@ impl Worker {
             Command::AdjustCsr(d) => self.adjust_csr(d),
             Command::NewSample(p) => {
                 self.preset.preparation =
-                    Preset::preparation_named(p.key()).expect("both preparations are named");
+                    PreparationSpec::named(p.key()).expect("both preparations are named");
                 self.rebuild();
             }
             Command::NextMaterial => {
@@ -449,9 +405,8 @@ impl Worker {
                 let next = now.map_or(0, |k| (k + 1) % MATERIALS.len());
                 self.preset.sample.material = MATERIALS[next].key.to_string();
                 if matches!(self.preset.preparation, PreparationSpec::Packing { .. }) {
-                    self.preset.preparation =
-                        Preset::preparation_named(Preparation::Pluviation.key())
-                            .expect("pluviation is named");
+                    self.preset.preparation = PreparationSpec::named(Preparation::Pluviation.key())
+                        .expect("pluviation is named");
                 }
                 self.rebuild();
             }
@@ -473,20 +428,19 @@ impl Worker {
                 ),
             },
             Command::StartCycling => {
-                let mut spec = cyclic_template(&self.preset);
-                if let StageSpec::Cyclic { csr, .. } = &mut spec {
-                    *csr = self.csr;
-                }
+                let spec = cyclic_template(&self.preset);
                 let msg = match self.run.as_mut() {
-                    Some(run) => run.queue_cycling(spec),
+                    Some(run) => run
+                        .queue_cycling(spec)
+                        .map(|t| (t, run.next_csr().unwrap_or_default())),
                     None => Err("no sample".into()),
                 };
                 match msg {
-                    Ok(t) => {
+                    Ok((t, csr)) => {
                         if self.phase == Phase::Finished {
                             self.phase = Phase::Running;
                         }
-                        self.info(EventKind::Stage, format!("{t} at CSR {:.3}", self.csr));
+                        self.info(EventKind::Stage, format!("{t} at CSR {csr:.3}"));
                     }
                     Err(t) => self.info(EventKind::Info, format!("cannot cycle: {t}")),
                 }
@@ -497,24 +451,17 @@ impl Worker {
     }
 
     fn adjust_csr(&mut self, d: Real) {
+        let template = cyclic_template(&self.preset).csr;
         let Some(run) = self.run.as_mut() else {
             return;
         };
-        let base = if cycling(run) {
-            run.pending_csr().unwrap_or(run.csr())
-        } else {
-            self.csr
-        };
-        let new = ((base + d) * 1000.0).round() / 1000.0;
-        let new = new.clamp(0.01, 2.0);
-        self.csr = new;
+        let base = run.next_csr().unwrap_or(template);
+        let new = (((base + d) * 1000.0).round() / 1000.0).clamp(0.01, 2.0);
         run.set_csr(new);
-        let t = if cycling(run) {
-            format!("CSR {new:.3} pending: applies at the next reversal")
-        } else {
-            format!("CSR {new:.3} for cycling")
-        };
-        self.info(EventKind::Info, t);
+        // While cycling the run reports the pending change itself.
+        if !run.cycling() {
+            self.info(EventKind::Info, format!("CSR {new:.3} for cycling"));
+        }
     }
 
     fn save(&mut self) {
@@ -524,21 +471,25 @@ impl Worker {
         let dir = self.cfg.save_dir.join(format!(
             "{}-{}-step{}",
             self.preset.sample.material,
-            preparation_name(&self.preset.preparation),
+            self.preset.preparation.name(),
             run.total_steps()
         ));
-        let write = || -> std::io::Result<()> {
-            std::fs::create_dir_all(&dir)?;
-            let preset = toml::to_string(&self.preset).map_err(std::io::Error::other)?;
-            write_atomic(&dir.join("preset.toml"), &preset)?;
-            let ck = serde_json::to_string(&run.checkpoint()).map_err(std::io::Error::other)?;
-            write_atomic(&dir.join("checkpoint.json"), &ck)?;
-            let title = format!("{} at step {}", self.preset.name, run.total_steps());
-            write_atomic(&dir.join("sample.svg"), &sample_svg(run.sim(), &title))?;
-            write_atomic(
-                &dir.join("history.csv"),
-                &crate::io::output::history_csv(run),
-            )
+        let write = || -> Result<(), String> {
+            let preset = toml::to_string(&self.preset).map_err(|e| e.to_string())?;
+            let label = RunLabel {
+                name: &self.preset.name,
+                preset_path: "saved from the console",
+                seed: self.preset.seed,
+                status: "saved",
+                wall_s: self.stats.running_s,
+            };
+            let extras = Extras {
+                preset_text: Some(&preset),
+                svg: true,
+                checkpoint: true,
+                ..Extras::default()
+            };
+            run_dir::write(&dir, run, label, extras)
         };
         match write() {
             Ok(()) => {
@@ -568,11 +519,7 @@ impl Worker {
         };
         if let Some(run) = self.run.as_ref() {
             let sim = run.sim();
-            let key = (
-                sim.grains().len(),
-                sim.disks().len(),
-                sim.disks().radius.iter().sum::<Real>().to_bits(),
-            );
+            let key = run.generation();
             if self.shape_key != Some(key) {
                 self.shape_key = Some(key);
                 snap.shapes = Some(Arc::new(Shapes::of(sim)));
@@ -589,7 +536,7 @@ impl Worker {
         } else {
             snap.status = Status {
                 material: self.preset.sample.material.clone(),
-                preparation: preparation_name(&self.preset.preparation).into(),
+                preparation: self.preset.preparation.name().into(),
                 phase,
                 ..Status::default()
             };
@@ -601,27 +548,13 @@ impl Worker {
     fn status(&self, run: &Run, phase: Phase) -> Status {
         let sim = run.sim();
         let row = run.measure_now();
-        let cyc = run
-            .stages()
-            .iter()
-            .find(|s| matches!(s, StageSpec::Cyclic { .. }));
-        let (ru_limit, strain_limit) = match cyc {
-            Some(StageSpec::Cyclic {
-                ru_limit,
-                strain_limit,
-                ..
-            }) => (*ru_limit, *strain_limit),
-            _ => (0.9, 0.15),
-        };
-        let is_cycling = cycling(run);
+        let template = cyclic_template(&self.preset);
+        let cyc = run.cyclic_stage().unwrap_or(&template);
+        let is_cycling = run.cycling();
         Status {
             material: self.preset.sample.material.clone(),
-            preparation: preparation_name(&self.preset.preparation).into(),
-            stage: run
-                .stages()
-                .get(run.current())
-                .map_or("done", |s| s.name())
-                .into(),
+            preparation: self.preset.preparation.name().into(),
+            stage: run.stage_name().into(),
             stage_index: (run.current() + 1).min(run.stages().len()),
             stages: run.stages().len(),
             progress: run.stage_progress(),
@@ -633,11 +566,15 @@ impl Worker {
             r_u: row.r_u,
             gamma: if is_cycling { row.gamma } else { 0.0 },
             cycle: run.cycles(),
-            csr: if is_cycling { run.csr() } else { self.csr },
+            csr: if is_cycling {
+                run.csr()
+            } else {
+                run.next_csr().unwrap_or(template.csr)
+            },
             pending_csr: if is_cycling { run.pending_csr() } else { None },
             p0: run.p0(),
-            ru_limit,
-            strain_limit,
+            ru_limit: cyc.ru_limit,
+            strain_limit: cyc.strain_limit,
             dt: sim.dt(),
             steps_per_s: self.rate.per_s,
             time: run.total_time(),
@@ -646,20 +583,5 @@ impl Worker {
             phase,
             cycling: is_cycling,
         }
-    }
-}
-
-fn cycling(run: &Run) -> bool {
-    matches!(
-        run.stages().get(run.current()),
-        Some(StageSpec::Cyclic { .. })
-    )
-}
-
-fn preparation_name(p: &PreparationSpec) -> &'static str {
-    match p {
-        PreparationSpec::Pluviation { .. } => "pluviation",
-        PreparationSpec::Compaction { .. } => "compaction",
-        PreparationSpec::Packing { .. } => "packing",
     }
 }

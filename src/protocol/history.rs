@@ -1,13 +1,25 @@
 //! The history of a run (SPEC §7): one row per recording interval and at
 //! every stage change, with strains, stresses, pore pressure, void ratio,
-//! coordination, unbalanced force, kinetic energy and time step.
+//! coordination, unbalanced force, kinetic energy and time step; strains
+//! since the stage began and since the run began.
 
 use crate::math::Real;
 use crate::measure;
 use crate::sim::Simulation;
+use serde::{Deserialize, Serialize};
+
+/// The boxes `(width, height)` strains are measured from.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Reference {
+    /// The box when the current stage began.
+    pub stage: (Real, Real),
+    /// The box when the run began (for a pluviated sample: when it was
+    /// cropped, where the sample first has a box).
+    pub run: (Real, Real),
+}
 
 /// One row of `history.csv`.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct HistoryRow {
     /// Steps since the start of the run.
     pub step: u64,
@@ -47,31 +59,46 @@ pub struct HistoryRow {
     pub dt: Real,
     /// Cyclic stress ratio in force (0 outside cyclic shear).
     pub csr: Real,
+    /// Area (volumetric) strain since the stage started, compression positive.
+    #[serde(default)]
+    pub eps_v: Real,
+    /// Horizontal strain since the run started.
+    #[serde(default)]
+    pub eps_x_total: Real,
+    /// Vertical strain since the run started.
+    #[serde(default)]
+    pub eps_y_total: Real,
+    /// Area strain since the run started.
+    #[serde(default)]
+    pub eps_v_total: Real,
 }
 
 /// The CSV header, SPEC §7 order.
-pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt,CSR";
+pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt,CSR,eps_v,eps_x_total,eps_y_total,eps_v_total";
 
 impl HistoryRow {
-    /// Measures a row. `reference` is the box `(width, height)` strains are
-    /// measured from; `p0` the reference mean stress for `u` (0: none).
+    /// Measures a row. `reference` holds the boxes strains are measured
+    /// from; `p0` the reference mean stress for `u` (0: none).
     pub fn measure(
         sim: &Simulation,
         step: u64,
         time: Real,
         stage: &str,
         cycle: Real,
-        reference: (Real, Real),
+        reference: Reference,
         p0: Real,
     ) -> HistoryRow {
-        let (sx, sy, ex, ey) = match (measure::wall_stresses(sim), sim.walls()) {
+        let strains = |(w0, h0): (Real, Real), w: Real, h: Real| {
+            (1.0 - w / w0, 1.0 - h / h0, 1.0 - (w * h) / (w0 * h0))
+        };
+        let (sx, sy, (ex, ey, ev), total) = match (measure::wall_stresses(sim), sim.walls()) {
             (Some(s), Some(w)) => (
                 0.5 * (s[0] + s[1]),
                 0.5 * (s[2] + s[3]),
-                1.0 - w.width() / reference.0,
-                1.0 - w.height() / reference.1,
+                strains(reference.stage, w.width(), w.height()),
+                strains(reference.run, w.width(), w.height()),
             ),
-            _ => (0.0, 0.0, 0.0, 0.0),
+            _ => (0.0, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)),
         };
         let (p, q) = (0.5 * (sx + sy), 0.5 * (sy - sx));
         let u = if p0 > 0.0 { p0 - p } else { 0.0 };
@@ -95,13 +122,17 @@ impl HistoryRow {
             ke: sim.kinetic_energy(),
             dt: sim.dt(),
             csr: 0.0,
+            eps_v: ev,
+            eps_x_total: total.0,
+            eps_y_total: total.1,
+            eps_v_total: total.2,
         }
     }
 
     /// The row as CSV.
     pub fn csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.step,
             self.time,
             self.stage,
@@ -120,7 +151,11 @@ impl HistoryRow {
             self.ubf,
             self.ke,
             self.dt,
-            self.csr
+            self.csr,
+            self.eps_v,
+            self.eps_x_total,
+            self.eps_y_total,
+            self.eps_v_total
         )
     }
 }

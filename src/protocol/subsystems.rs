@@ -38,14 +38,11 @@ impl Subsystems {
         let sim = Subsystems::of_simulation(run.sim());
         let stages = run.stages();
         Subsystems {
-            gravity: sim.gravity
+            gravity: sim.gravity || stages.iter().any(|s| matches!(s, StageSpec::Pluviate(_))),
+            servo: sim.servo
                 || stages
                     .iter()
-                    .any(|s| matches!(s, StageSpec::Pluviate { .. })),
-            servo: sim.servo
-                || stages.iter().any(|s| {
-                    matches!(s, StageSpec::Consolidate { .. } | StageSpec::Compact { .. })
-                }),
+                    .any(|s| matches!(s, StageSpec::Consolidate(_) | StageSpec::Compact(_))),
             history: true,
             ..sim
         }

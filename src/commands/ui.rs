@@ -1,8 +1,8 @@
 //! `grainlab ui`: the lab console on a preset, and `--bench`, which
 //! measures what the console costs the physics and the link.
 
+use super::Fail;
 use crate::cli::UiArgs;
-use crate::commands::Fail;
 use grainlab::io::preset::{Preset, DEFAULT_PRESET};
 use grainlab::live::{self, WorkerConfig};
 use grainlab::protocol::{Run, StageSpec};
@@ -21,7 +21,7 @@ pub fn ui(a: UiArgs) -> Result<(), Fail> {
     let (preset, preset_dir) = Preset::open(&arg)?;
     let lib = library::library_dir(a.library.as_deref());
     // Consolidation by hand opens paused, so the class sees the first step.
-    let paused = preset.consolidation.by_hand;
+    let paused = preset.consolidation.as_ref().is_some_and(|c| c.by_hand);
     let cfg = WorkerConfig {
         preset,
         library: lib,
@@ -64,21 +64,15 @@ fn bench(mut cfg: WorkerConfig, seconds: f64) -> Result<(), Fail> {
     // Held in cycling past the liquefaction criteria, so that every
     // measurement window is spent cycling.
     for s in cfg.preset.stages.iter_mut() {
-        if let StageSpec::Cyclic {
-            max_cycles,
-            ru_limit,
-            strain_limit,
-            ..
-        } = s
-        {
-            (*max_cycles, *ru_limit, *strain_limit) = (1e5, 1.0, 0.99);
+        if let StageSpec::Cyclic(c) = s {
+            (c.max_cycles, c.ru_limit, c.strain_limit) = (1e5, 1.0, 0.99);
         }
     }
     if !cfg
         .preset
         .stages
         .iter()
-        .any(|s| matches!(s, StageSpec::Cyclic { .. }))
+        .any(|s| matches!(s, StageSpec::Cyclic(_)))
     {
         return Err(Fail::Input(format!(
             "{}: --bench needs a preset with a cyclic stage",
@@ -88,10 +82,7 @@ fn bench(mut cfg: WorkerConfig, seconds: f64) -> Result<(), Fail> {
     let build = || cfg.preset.build(&cfg.library, &cfg.preset_dir);
     let mut run = build()?;
     let t0 = Instant::now();
-    while !matches!(
-        run.stages().get(run.current()),
-        Some(StageSpec::Cyclic { .. }) | None
-    ) {
+    while !matches!(run.current_stage(), Some(StageSpec::Cyclic(_)) | None) {
         run.advance(10_000).map_err(|e| Fail::Run(e.to_string()))?;
     }
     let start = run.checkpoint();

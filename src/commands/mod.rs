@@ -1,0 +1,27 @@
+//! The subcommands, one file each, on top of the library. Each returns a
+//! [`Fail`] that sorts errors into bad input (exit code 2) and failed runs
+//! (exit code 1).
+
+pub mod accuracy;
+pub mod bench;
+pub mod presets;
+pub mod run;
+pub mod shapes;
+pub mod sweep;
+pub mod ui;
+
+use grainlab::InputError;
+
+/// A command's failure.
+pub enum Fail {
+    /// The user's input is wrong: exit code 2.
+    Input(String),
+    /// The run failed: exit code 1.
+    Run(String),
+}
+
+impl From<InputError> for Fail {
+    fn from(e: InputError) -> Fail {
+        Fail::Input(e.to_string())
+    }
+}

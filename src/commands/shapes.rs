@@ -1,0 +1,257 @@
+//! `grainlab shapes`: list, show, fit, import and draw the shape library.
+
+use super::Fail;
+use crate::cli::ShapesAction;
+use grainlab::geometry::Outline;
+use grainlab::io::output::write_atomic;
+use grainlab::shapes::fit::{fit, FitParams, Method};
+use grainlab::shapes::library::{self, GrainRecord, MaterialFile};
+use grainlab::shapes::{draw, image, svg};
+use std::path::Path;
+
+fn mean_sd(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
+    let n = v.clone().count().max(1) as f64;
+    let m = v.clone().sum::<f64>() / n;
+    let var = v.map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0).max(1.0);
+    (m, var.sqrt())
+}
+
+fn grain_table_line(g: &GrainRecord) -> String {
+    let d = &g.descriptors;
+    format!(
+        "SF {:.1} %  AF {:.1} %  circularity {:.3}  aspect {:.2}  convexity {:.3}\n\
+         {} disks cover {:.2} % of the outline; largest outline-to-disk gap {:.2} % of D\n\
+         inertia (unit area, unit density): outline {:.5}, exact disk union {:.5}, paper Eq. 1 {:.5}",
+        d.sf,
+        d.af,
+        d.circularity,
+        d.aspect_ratio,
+        d.convexity,
+        g.disks.len(),
+        100.0 * g.coverage,
+        100.0 * g.max_gap,
+        g.mass.inertia_outline,
+        g.mass.inertia_exact,
+        g.mass.inertia_paper
+    )
+}
+
+/// `grainlab shapes …`.
+pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> {
+    let dir = library::library_dir(library);
+    match action {
+        ShapesAction::List { json } => {
+            let mut rows = Vec::new();
+            for key in library::available(&dir) {
+                let f = library::load(&dir, &key)?;
+                let g = &f.grains;
+                let (sf, sf_sd) = mean_sd(g.iter().map(|x| x.descriptors.sf));
+                let (af, af_sd) = mean_sd(g.iter().map(|x| x.descriptors.af));
+                let (cov, _) = mean_sd(g.iter().map(|x| x.coverage));
+                let (disks, _) = mean_sd(g.iter().map(|x| x.disks.len() as f64));
+                rows.push(serde_json::json!({
+                    "material": key, "name": f.material, "grains": g.len(),
+                    "sf_mean": sf, "sf_sd": sf_sd, "af_mean": af, "af_sd": af_sd,
+                    "coverage_mean": cov, "disks_mean": disks,
+                }));
+            }
+            if json {
+                for r in rows {
+                    println!("{r}");
+                }
+            } else {
+                println!(
+                    "{:<20} {:>6} {:>14} {:>14} {:>10} {:>6}",
+                    "material", "grains", "SF % (sd)", "AF % (sd)", "coverage", "disks"
+                );
+                for r in rows {
+                    println!(
+                        "{:<20} {:>6} {:>7.1} ({:>4.1}) {:>7.1} ({:>4.1}) {:>9.2}% {:>6.1}",
+                        r["material"].as_str().unwrap_or(""),
+                        r["grains"],
+                        r["sf_mean"].as_f64().unwrap_or(0.0),
+                        r["sf_sd"].as_f64().unwrap_or(0.0),
+                        r["af_mean"].as_f64().unwrap_or(0.0),
+                        r["af_sd"].as_f64().unwrap_or(0.0),
+                        100.0 * r["coverage_mean"].as_f64().unwrap_or(0.0),
+                        r["disks_mean"].as_f64().unwrap_or(0.0)
+                    );
+                }
+            }
+        }
+        ShapesAction::Show { material, grain } => {
+            let f = library::load(&dir, &material)?;
+            let g = f.grains.get(grain).ok_or_else(|| {
+                Fail::Input(format!(
+                    "--grain {grain}: {} has grains 0..={}",
+                    material,
+                    f.grains.len().saturating_sub(1)
+                ))
+            })?;
+            println!("{} — grain {} ({})", f.material, g.id, g.provenance);
+            print!("{}", draw::braille(g, 48));
+            println!("{}", grain_table_line(g));
+        }
+        ShapesAction::Fit {
+            outline,
+            disks,
+            into,
+        } => {
+            let o = grainlab::io::outline_csv::read(&outline)?;
+            add_grain(
+                &dir,
+                &o,
+                disks as usize,
+                into.as_deref(),
+                &format!("imported: outline {}", outline.display()),
+            )?;
+        }
+        ShapesAction::ImportImage {
+            image: path,
+            disks,
+            into,
+        } => {
+            let mask = image::read_png(&path)
+                .map_err(|e| Fail::Input(format!("{}: {e}", path.display())))?;
+            let o = image::outline_of(&mask, grainlab::shapes::generate::OUTLINE_POINTS)
+                .map_err(|e| Fail::Input(format!("{}: {e}", path.display())))?;
+            add_grain(
+                &dir,
+                &o,
+                disks as usize,
+                into.as_deref(),
+                &format!("imported: image {}", path.display()),
+            )?;
+        }
+        ShapesAction::Svg { material, output } => {
+            let f = library::load(&dir, &material)?;
+            let grains: Vec<&GrainRecord> = f.grains.iter().collect();
+            let text = svg::grains_svg(
+                &format!("{} — {} grains", f.material, grains.len()),
+                &grains,
+                8,
+                140.0,
+            );
+            write_atomic(&output, &text)
+                .map_err(|e| Fail::Run(format!("{}: {e}", output.display())))?;
+            println!("wrote {}", output.display());
+        }
+        ShapesAction::Regenerate => {
+            std::fs::create_dir_all(&dir)
+                .map_err(|e| Fail::Run(format!("{}: {e}", dir.display())))?;
+            for m in library::MATERIALS.iter() {
+                let path = dir.join(format!("{}.toml", m.key));
+                let mut file = library::build_material(m, &FitParams::default());
+                // Grains imported into a built-in material are kept.
+                if let Ok(old) = MaterialFile::read(&path) {
+                    for mut g in old
+                        .grains
+                        .into_iter()
+                        .filter(|g| g.provenance.starts_with("imported"))
+                    {
+                        g.id = file.grains.len() as u32;
+                        file.grains.push(g);
+                    }
+                }
+                file.write(&path)
+                    .map_err(|e| Fail::Run(format!("{}: {e}", path.display())))?;
+                println!("wrote {} ({} grains)", path.display(), file.grains.len());
+            }
+        }
+        ShapesAction::Coverage { grains, budgets } => {
+            if budgets.iter().any(|&b| !(1..=64).contains(&b)) {
+                return Err(Fail::Input(format!(
+                    "--budgets {budgets:?}: each must be in 1..=64"
+                )));
+            }
+            println!("mean coverage (%) of the first {grains} grains per material; fit / plain greedy inscribed");
+            print!("{:<20}", "material");
+            for b in &budgets {
+                print!(" {:>13}", format!("{b} disks"));
+            }
+            println!();
+            for key in library::keys() {
+                let f = library::load(&dir, key)?;
+                let outlines: Vec<Outline> = f
+                    .grains
+                    .iter()
+                    .take(grains)
+                    .map(|g| g.outline())
+                    .collect::<Result<_, _>>()
+                    .map_err(|e| Fail::Input(e.to_string()))?;
+                print!("{key:<20}");
+                for &b in &budgets {
+                    let mean = |method| {
+                        let p = FitParams {
+                            budget: b,
+                            method,
+                            ..FitParams::default()
+                        };
+                        outlines.iter().map(|o| fit(o, &p).coverage).sum::<f64>()
+                            / outlines.len().max(1) as f64
+                    };
+                    print!(
+                        " {:>6.2}/{:<6.2}",
+                        100.0 * mean(Method::Optimised),
+                        100.0 * mean(Method::GreedyInscribed)
+                    );
+                }
+                println!();
+            }
+        }
+    }
+    Ok(())
+}
+
+fn add_grain(
+    dir: &Path,
+    outline: &Outline,
+    disks: usize,
+    into: Option<&str>,
+    provenance: &str,
+) -> Result<(), Fail> {
+    let params = FitParams {
+        budget: disks,
+        ..FitParams::default()
+    };
+    let mut g = GrainRecord::build(0, provenance.to_string(), outline, &params);
+    match into {
+        None => {
+            print!("{}", draw::braille(&g, 48));
+            println!("{}", grain_table_line(&g));
+        }
+        Some(key) => {
+            if key.is_empty()
+                || !key
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            {
+                return Err(Fail::Input(format!(
+                    "--into `{key}`: a material key is letters, digits, `_` or `-`"
+                )));
+            }
+            let path = dir.join(format!("{key}.toml"));
+            let mut file = match library::load(dir, key) {
+                Ok(f) => f,
+                Err(_) if !path.exists() && library::builtin(key).is_none() => MaterialFile {
+                    material: key.to_string(),
+                    key: key.to_string(),
+                    description: "imported grains".to_string(),
+                    generator: None,
+                    grains: Vec::new(),
+                },
+                Err(e) => return Err(e.into()),
+            };
+            g.id = file.grains.len() as u32;
+            file.grains.push(g.clone());
+            std::fs::create_dir_all(dir)
+                .map_err(|e| Fail::Run(format!("{}: {e}", dir.display())))?;
+            file.write(&path)
+                .map_err(|e| Fail::Run(format!("{}: {e}", path.display())))?;
+            print!("{}", draw::braille(&g, 48));
+            println!("{}", grain_table_line(&g));
+            println!("added as grain {} of {}", g.id, path.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,50 @@
+//! `grainlab sweep`: CSR–N sweeps, and `sweep merge` of shard directories.
+
+use super::Fail;
+use grainlab::shapes::library;
+
+/// `grainlab sweep`.
+pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
+    use grainlab::sweep;
+    if let Some(crate::cli::SweepCommand::Merge { dirs }) = a.merge {
+        let outcomes = sweep::collect(&dirs);
+        sweep::write_results(&outcomes, &dirs[0])
+            .map_err(|e| Fail::Run(format!("{}: {e}", dirs[0].display())))?;
+        println!(
+            "merged {} runs into {}",
+            outcomes.len(),
+            dirs[0].join("csr_n.csv").display()
+        );
+        return Ok(());
+    }
+    let file = a
+        .file
+        .ok_or_else(|| Fail::Input("sweep: give a sweep file, or `merge DIR...`".into()))?;
+    let out = a
+        .out
+        .ok_or_else(|| Fail::Input("sweep: --out DIR is required".into()))?;
+    let shard = a.shard;
+    let spec = sweep::SweepSpec::read(&file)?;
+    let lib = library::library_dir(a.library.as_deref());
+    std::fs::create_dir_all(&out).map_err(|e| Fail::Input(format!("{}: {e}", out.display())))?;
+    let jobs = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let t0 = std::time::Instant::now();
+    let (ran, skipped, failed) = sweep::run(&spec, &out, &lib, (shard.k, shard.n), jobs);
+    let outcomes = sweep::collect(std::slice::from_ref(&out));
+    sweep::write_results(&outcomes, &out)
+        .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))?;
+    println!(
+        "{}: ran {ran} jobs ({failed} failed), skipped {skipped} finished ones, in {:.1} s; wrote {}",
+        spec.name,
+        t0.elapsed().as_secs_f64(),
+        out.join("csr_n.csv").display()
+    );
+    if failed > 0 {
+        return Err(Fail::Run(format!(
+            "{failed} jobs failed; see their summary.json"
+        )));
+    }
+    Ok(())
+}

@@ -1,0 +1,380 @@
+//! Presets: TOML scenes (material, sample, engine, preparation,
+//! consolidation, extra stages, output, seed). Unknown keys and wrong types
+//! are rejected by serde with the line; out-of-range values get the file,
+//! the line of the key, the field and the allowed range. The sections are
+//! in [`sections`]; what a preparation builds is the recipe's
+//! ([`crate::protocol::recipe`]).
+
+mod builtin;
+pub mod sections;
+
+pub use builtin::{BUILTIN, DEFAULT_PRESET};
+pub use sections::{
+    ConsolidationSpec, DampingSpec, DtSpec, EngineSpec, OutputSpec, PreparationSpec, SampleSpec,
+};
+
+use crate::error::InputError;
+use crate::io::Packing;
+use crate::protocol::recipe::{self, Sample};
+use crate::protocol::stages::{compact::Compact, pluviate::Pluviate};
+use crate::protocol::{Run, StageSpec};
+use crate::shapes::library::{self, MaterialFile};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A preset file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Preset {
+    /// Title.
+    pub name: String,
+    /// What it is for.
+    #[serde(default)]
+    pub description: String,
+    /// Seed of every random choice (sizes, placement, shapes, rotations).
+    #[serde(default = "one")]
+    pub seed: u64,
+    /// The sample.
+    pub sample: SampleSpec,
+    /// Engine parameters.
+    #[serde(default)]
+    pub engine: EngineSpec,
+    /// How the sample is prepared.
+    pub preparation: PreparationSpec,
+    /// Isotropic consolidation after preparation. Pluviation always
+    /// consolidates (with the defaults when the section is absent);
+    /// compaction takes its stress and servo from here; a packing is
+    /// consolidated only when the section is given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub consolidation: Option<ConsolidationSpec>,
+    /// Further stages, run in order after consolidation.
+    #[serde(default, rename = "stage")]
+    pub stages: Vec<StageSpec>,
+    /// Outputs.
+    #[serde(default)]
+    pub output: OutputSpec,
+    /// The file and text it was read from, to locate errors.
+    #[serde(skip)]
+    source: Option<(PathBuf, String)>,
+}
+
+fn one() -> u64 {
+    1
+}
+
+/// The line of `key` under `[table]` in a TOML text, for messages.
+fn line_of(text: &str, table: &str, key: &str) -> Option<usize> {
+    let mut in_table = table.is_empty();
+    for (k, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if t.starts_with('[') {
+            in_table = t.trim_start_matches('[').trim_end_matches(']').trim() == table;
+            continue;
+        }
+        if in_table && t.split('=').next().map(str::trim) == Some(key) {
+            return Some(k + 1);
+        }
+    }
+    None
+}
+
+impl Preset {
+    /// A preset file, or else a built-in preset by name (`presets/NAME.toml`
+    /// names it too). Returns it with the directory that resolves its files.
+    pub fn open(arg: &Path) -> Result<(Preset, PathBuf), InputError> {
+        if arg.exists() {
+            let dir = arg.parent().unwrap_or(Path::new(".")).to_path_buf();
+            return Ok((Preset::read(arg)?, dir));
+        }
+        let name = arg.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
+        match BUILTIN.iter().find(|(n, _)| *n == name) {
+            Some((n, text)) => Ok((
+                Preset::parse(text, &PathBuf::from(format!("presets/{n}.toml (built in)")))?,
+                PathBuf::from("presets"),
+            )),
+            None => Err(InputError::File {
+                path: arg.to_path_buf(),
+                line: None,
+                message: format!(
+                    "no such file, nor a built-in preset (built in: {})",
+                    BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")
+                ),
+            }),
+        }
+    }
+
+    /// The text the preset was read from.
+    pub fn source_text(&self) -> Option<&str> {
+        self.source.as_ref().map(|s| s.1.as_str())
+    }
+
+    /// Reads and checks a preset file.
+    pub fn read(path: &Path) -> Result<Preset, InputError> {
+        let text = std::fs::read_to_string(path).map_err(|e| InputError::File {
+            path: path.to_path_buf(),
+            line: None,
+            message: format!("cannot read: {e}"),
+        })?;
+        Preset::parse(&text, path)
+    }
+
+    /// Parses and checks a preset text; `path` names it in messages.
+    pub fn parse(text: &str, path: &Path) -> Result<Preset, InputError> {
+        let preset: Preset = toml::from_str(text).map_err(|e| InputError::toml(path, text, &e))?;
+        let mut preset = preset;
+        preset.source = Some((path.to_path_buf(), text.to_string()));
+        preset.validate().map_err(|e| preset.locate(e))?;
+        Ok(preset)
+    }
+
+    /// A preset made in code (sweeps): the defaults of every section but
+    /// those given.
+    pub fn new(
+        name: String,
+        seed: u64,
+        sample: SampleSpec,
+        preparation: PreparationSpec,
+        stages: Vec<StageSpec>,
+        output: OutputSpec,
+    ) -> Preset {
+        Preset {
+            name,
+            description: String::new(),
+            seed,
+            sample,
+            engine: EngineSpec::default(),
+            preparation,
+            consolidation: None,
+            stages,
+            output,
+            source: None,
+        }
+    }
+
+    /// Checks a preset made in code.
+    pub fn check(&self) -> Result<(), InputError> {
+        self.validate()
+    }
+
+    /// The consolidation the preparation runs, if any (see
+    /// [`Preset::consolidation`]).
+    pub fn effective_consolidation(&self) -> Option<ConsolidationSpec> {
+        match self.preparation {
+            PreparationSpec::Packing { .. } => self.consolidation.clone(),
+            _ => Some(self.consolidation.clone().unwrap_or_default()),
+        }
+    }
+
+    /// An error with the preset's file and the line of its field.
+    fn locate(&self, e: InputError) -> InputError {
+        let Some((path, text)) = &self.source else {
+            return e;
+        };
+        match e {
+            InputError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => {
+                let (table, key) = field.rsplit_once('.').unwrap_or(("", &field));
+                // A key of an inline table (`dt = { fixed = … }`) is found
+                // by its table's key.
+                let line = line_of(text, table, key).or_else(|| {
+                    let (parent, inline) = table.rsplit_once('.')?;
+                    line_of(text, parent, inline)
+                });
+                InputError::File {
+                    path: path.clone(),
+                    line,
+                    message: format!("{field} = {value}: {allowed}"),
+                }
+            }
+            InputError::File { .. } => e,
+            other => InputError::File {
+                path: path.clone(),
+                line: None,
+                message: other.to_string(),
+            },
+        }
+    }
+
+    fn validate(&self) -> Result<(), InputError> {
+        let s = &self.sample;
+        let pos = |f: &str, v: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(InputError::range(
+                    f,
+                    v,
+                    &format!("must be finite and > 0 ({unit})"),
+                ))
+            }
+        };
+        pos("sample.width", s.width, "m")?;
+        pos("sample.height", s.height, "m")?;
+        s.psd().validate()?;
+        if s.width < 4.0 * s.d_max || s.height < 4.0 * s.d_max {
+            return Err(InputError::range(
+                "sample.width",
+                s.width,
+                "the sample must be at least 4 largest diameters wide and high",
+            ));
+        }
+        self.engine.validate()?;
+        if self.output.record_every == 0 {
+            return Err(InputError::range(
+                "output.record_every",
+                0,
+                "must be >= 1 (steps)",
+            ));
+        }
+        let consolidation = self.effective_consolidation();
+        if let Some(c) = &consolidation {
+            StageSpec::Consolidate(c.stage()).validate("consolidation")?;
+        }
+        for st in self.preparation_stages(consolidation.as_ref())? {
+            st.validate("preparation")?;
+        }
+        for (k, st) in self.stages.iter().enumerate() {
+            st.validate(&format!("stage[{k}]"))?;
+        }
+        Ok(())
+    }
+
+    /// The stages of the preparation that carry preset fields, for checks.
+    fn preparation_stages(
+        &self,
+        c: Option<&ConsolidationSpec>,
+    ) -> Result<Vec<StageSpec>, InputError> {
+        let c = c.cloned().unwrap_or_default();
+        Ok(match &self.preparation {
+            PreparationSpec::Pluviation { damping, ubf } => vec![StageSpec::Pluviate(Pluviate {
+                height: self.sample.height,
+                damping: *damping,
+                ubf: *ubf,
+                ..Pluviate::default()
+            })],
+            PreparationSpec::Compaction {
+                initial_void_ratio, ..
+            } => {
+                if !(initial_void_ratio.is_finite() && (0.2..=1.0).contains(initial_void_ratio)) {
+                    return Err(InputError::range(
+                        "preparation.initial_void_ratio",
+                        initial_void_ratio,
+                        "must be in [0.2, 1] (random circle placement needs room)",
+                    ));
+                }
+                vec![StageSpec::Compact(self.compact(&c))]
+            }
+            PreparationSpec::Packing { .. } => Vec::new(),
+        })
+    }
+
+    /// The compaction stage of a compaction preparation.
+    fn compact(&self, c: &ConsolidationSpec) -> Compact {
+        let (target_e, unload, max_cycles) = match self.preparation {
+            PreparationSpec::Compaction {
+                target_void_ratio,
+                unload,
+                max_cycles,
+                ..
+            } => (target_void_ratio, unload, max_cycles),
+            _ => {
+                let d = Compact::default();
+                (d.target_e, d.unload, d.max_cycles)
+            }
+        };
+        Compact {
+            p0: c.p0,
+            target_e,
+            unload,
+            max_cycles,
+            tolerance: c.tolerance,
+            ubf: c.ubf,
+            max_speed: c.max_speed,
+            ..Compact::default()
+        }
+    }
+
+    /// The material file (`None` for `circles`), from `library_dir`.
+    pub fn material(&self, library_dir: &Path) -> Result<Option<MaterialFile>, InputError> {
+        if self.sample.material == "circles" {
+            return Ok(None);
+        }
+        library::load(library_dir, &self.sample.material)
+            .map(Some)
+            .map_err(|e| match e {
+                InputError::OutOfRange { value, allowed, .. } => InputError::OutOfRange {
+                    field: "sample.material".into(),
+                    value,
+                    allowed: format!("{allowed}, or circles"),
+                },
+                o => o,
+            })
+    }
+
+    /// Builds the run: initial scene and stages. `preset_dir` resolves a
+    /// packing file.
+    pub fn build(&self, library_dir: &Path, preset_dir: &Path) -> Result<Run, InputError> {
+        self.build_unlocated(library_dir, preset_dir)
+            .map_err(|e| self.locate(e))
+    }
+
+    fn build_unlocated(&self, library_dir: &Path, preset_dir: &Path) -> Result<Run, InputError> {
+        let material = self.material(library_dir)?;
+        let sample = Sample {
+            psd: self.sample.psd(),
+            width: self.sample.width,
+            height: self.sample.height,
+            material: material.as_ref(),
+            orientation: self.sample.orientation,
+            seed: self.seed,
+            params: self.engine.params(),
+        };
+        let consolidation = self.effective_consolidation();
+        let consolidate = consolidation
+            .as_ref()
+            .map(|c| StageSpec::Consolidate(c.stage()));
+        let (scene, mut stages) = match &self.preparation {
+            PreparationSpec::Pluviation { damping, ubf } => {
+                let fall = Pluviate {
+                    damping: *damping,
+                    ubf: *ubf,
+                    ..Pluviate::default()
+                };
+                let (scene, mut stages) = recipe::pluviation(&sample, fall);
+                stages.extend(consolidate);
+                (scene, stages)
+            }
+            PreparationSpec::Compaction {
+                initial_void_ratio, ..
+            } => {
+                let c = consolidation.clone().unwrap_or_default();
+                recipe::compaction(&sample, *initial_void_ratio, self.compact(&c))
+            }
+            PreparationSpec::Packing { file } => {
+                let path = if file.is_absolute() {
+                    file.clone()
+                } else {
+                    preset_dir.join(file)
+                };
+                let p = Packing::read(&path, true)?;
+                let (scene, mut stages) =
+                    recipe::packing(&sample, p.grains(), p.walls(), consolidate.is_some());
+                stages.extend(consolidate);
+                (scene, stages)
+            }
+        };
+        stages.extend(self.stages.iter().cloned());
+        Run::new(
+            scene,
+            stages,
+            material,
+            self.sample.orientation,
+            self.seed,
+            self.output.record_every,
+            consolidation.is_some_and(|c| c.by_hand),
+        )
+    }
+}

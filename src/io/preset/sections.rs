@@ -1,0 +1,384 @@
+//! The sections of a preset: `[sample]`, `[engine]`, `[preparation]`,
+//! `[consolidation]` and `[output]`, each with its defaults (taken from the
+//! engine, the stages and the recipes, never written again here) and its
+//! checks.
+
+use crate::error::InputError;
+use crate::math::Real;
+use crate::params::{DtMode, MassModel, NormalDamping, Params, TimeStep};
+use crate::prep::build::Orientation;
+use crate::prep::psd::SizeDistribution;
+use crate::protocol::stages::{compact::Compact, consolidate::Consolidate, pluviate::Pluviate};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// The sample.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SampleSpec {
+    /// Material key of the shape library, or `circles`.
+    pub material: String,
+    /// Width (m). Default 5 mm (paper).
+    pub width: Real,
+    /// Height (m). Default 5 mm.
+    pub height: Real,
+    /// Area-weighted D50 (m). Default 0.4 mm.
+    pub d50: Real,
+    /// D60/D10. Default 1.5.
+    pub cu: Real,
+    /// Smallest diameter (m). Default 0.2 mm.
+    pub d_min: Real,
+    /// Largest diameter (m). Default 0.5 mm.
+    pub d_max: Real,
+    /// Grain orientation: `random`, or `{ fixed = radians }`.
+    pub orientation: Orientation,
+}
+
+impl Default for SampleSpec {
+    fn default() -> Self {
+        let p = SizeDistribution::default();
+        SampleSpec {
+            material: "glass_beads".into(),
+            width: 5e-3,
+            height: Pluviate::default().height,
+            d50: p.d50,
+            cu: p.cu,
+            d_min: p.d_min,
+            d_max: p.d_max,
+            orientation: Orientation::Random,
+        }
+    }
+}
+
+impl SampleSpec {
+    /// The size distribution.
+    pub fn psd(&self) -> SizeDistribution {
+        SizeDistribution {
+            d50: self.d50,
+            cu: self.cu,
+            d_min: self.d_min,
+            d_max: self.d_max,
+        }
+    }
+}
+
+/// Viscous normal damping: `{ beta = … }` (fraction of critical) or
+/// `{ gamma_n = … }` (force `−m_eff·γ_n·v_n`, 1/s, the LAMMPS convention).
+/// Default: none.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DampingSpec {
+    /// Fraction of critical, [0, 1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub beta: Option<Real>,
+    /// Mass-weighted coefficient (1/s), ≥ 0.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gamma_n: Option<Real>,
+}
+
+/// The time step: `{ factor = …, mode = "clump" | "disk" }` of the
+/// critical step, or `{ fixed = … }` seconds. Default: factor 0.8 of the
+/// per-clump bound.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DtSpec {
+    /// Fraction of the critical step, (0, 2]. Default 0.8.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub factor: Option<Real>,
+    /// Which critical step: `clump` (default) or the paper's `disk`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mode: Option<DtMode>,
+    /// A fixed step (s), instead of the automatic one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fixed: Option<Real>,
+}
+
+/// Engine parameters (SPEC §1 defaults, from [`Params::default`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EngineSpec {
+    /// Normal stiffness (N/m).
+    pub kn: Real,
+    /// k_s / k_n, [0, 10].
+    pub ks_ratio: Real,
+    /// Friction coefficient.
+    pub mu: Real,
+    /// k_wall / k_n, (0, 10].
+    pub k_wall_ratio: Real,
+    /// Local damping.
+    pub local_damping: Real,
+    /// Viscous normal damping.
+    pub damping: DampingSpec,
+    /// Density (kg/m³).
+    pub density: Real,
+    /// Time step.
+    pub dt: DtSpec,
+    /// `exact` or `paper`.
+    pub mass_model: MassModel,
+    /// Threads.
+    pub threads: usize,
+}
+
+impl Default for EngineSpec {
+    fn default() -> Self {
+        let p = Params::default();
+        EngineSpec {
+            kn: p.kn,
+            ks_ratio: p.ks / p.kn,
+            mu: p.mu,
+            k_wall_ratio: p.k_wall / p.kn,
+            local_damping: p.local_damping,
+            damping: DampingSpec::default(),
+            density: p.density,
+            dt: DtSpec::default(),
+            mass_model: p.mass_model,
+            threads: p.threads,
+        }
+    }
+}
+
+impl EngineSpec {
+    /// The engine parameters.
+    pub fn params(&self) -> Params {
+        let p = Params::default();
+        let damping = match (self.damping.beta, self.damping.gamma_n) {
+            (Some(b), _) if b > 0.0 => NormalDamping::Beta(b),
+            (_, Some(g)) if g > 0.0 => NormalDamping::GammaN(g),
+            _ => NormalDamping::None,
+        };
+        let dt = match (self.dt.fixed, p.dt) {
+            (Some(dt), _) => TimeStep::Fixed(dt),
+            (None, TimeStep::Auto { factor, mode }) => TimeStep::Auto {
+                factor: self.dt.factor.unwrap_or(factor),
+                mode: self.dt.mode.unwrap_or(mode),
+            },
+            (None, fixed) => fixed,
+        };
+        Params {
+            kn: self.kn,
+            ks: self.ks_ratio * self.kn,
+            mu: self.mu,
+            k_wall: self.k_wall_ratio * self.kn,
+            local_damping: self.local_damping,
+            damping,
+            density: self.density,
+            dt,
+            mass_model: self.mass_model,
+            threads: self.threads,
+            ..p
+        }
+    }
+
+    /// Checks the section; fields are named `engine.…`.
+    pub fn validate(&self) -> Result<(), InputError> {
+        if !(self.ks_ratio.is_finite() && self.ks_ratio >= 0.0 && self.ks_ratio <= 10.0) {
+            return Err(InputError::range(
+                "engine.ks_ratio",
+                self.ks_ratio,
+                "must be in [0, 10]",
+            ));
+        }
+        if !(self.k_wall_ratio.is_finite() && self.k_wall_ratio > 0.0 && self.k_wall_ratio <= 10.0)
+        {
+            return Err(InputError::range(
+                "engine.k_wall_ratio",
+                self.k_wall_ratio,
+                "must be in (0, 10]",
+            ));
+        }
+        if let (Some(_), Some(g)) = (self.damping.beta, self.damping.gamma_n) {
+            return Err(InputError::range(
+                "engine.damping.gamma_n",
+                g,
+                "give beta or gamma_n, not both",
+            ));
+        }
+        if let (Some(dt), true) = (
+            self.dt.fixed,
+            self.dt.factor.is_some() || self.dt.mode.is_some(),
+        ) {
+            return Err(InputError::range(
+                "engine.dt.fixed",
+                dt,
+                "give fixed, or factor and mode, not both",
+            ));
+        }
+        // Every value is checked once, by the engine's own rules.
+        let mut p = self.params();
+        if let Some(b) = self.damping.beta {
+            p.damping = NormalDamping::Beta(b);
+        } else if let Some(g) = self.damping.gamma_n {
+            p.damping = NormalDamping::GammaN(g);
+        }
+        p.validate().map_err(|err| match err {
+            InputError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => InputError::OutOfRange {
+                field: format!("engine.{field}"),
+                value,
+                allowed,
+            },
+            o => o,
+        })
+    }
+}
+
+/// How the sample is prepared (SPEC §5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PreparationSpec {
+    /// Dry pluviation: a suspended cloud settles under gravity.
+    Pluviation {
+        /// Local damping while falling. Default 0.3.
+        #[serde(default = "fall_damping")]
+        damping: Real,
+        /// Settled below this unbalanced-force ratio. Default 1e-2.
+        #[serde(default = "fall_ubf")]
+        ubf: Real,
+    },
+    /// Static compaction of circles at `initial_void_ratio`, converted to the
+    /// material, compacted to `p0` with unload/reload cycles towards
+    /// `target_void_ratio`.
+    Compaction {
+        /// Void ratio of the circle assembly, [0.2, 1]. Default 0.3 (paper).
+        #[serde(default = "initial_void_ratio")]
+        initial_void_ratio: Real,
+        /// Aimed at. Default 0.245 (paper).
+        #[serde(default = "target_void_ratio")]
+        target_void_ratio: Real,
+        /// Unloading stress (Pa). Default 5 kPa.
+        #[serde(default = "unload")]
+        unload: Real,
+        /// Most unload/reload cycles. Default 10.
+        #[serde(default = "max_cycles")]
+        max_cycles: u32,
+    },
+    /// Start from a packing file (SPEC §8), e.g. from LAMMPS or YADE. With
+    /// `[consolidation]` it is relaxed and consolidated first; without, it
+    /// goes straight to the preset's stages.
+    Packing {
+        /// The CSV (relative to the preset's folder); its `.box` beside it.
+        file: PathBuf,
+    },
+}
+
+/// The void ratio compaction places its circles at (paper).
+pub const INITIAL_VOID_RATIO: Real = 0.3;
+
+fn fall_damping() -> Real {
+    Pluviate::default().damping
+}
+fn fall_ubf() -> Real {
+    Pluviate::default().ubf
+}
+fn initial_void_ratio() -> Real {
+    INITIAL_VOID_RATIO
+}
+fn target_void_ratio() -> Real {
+    Compact::default().target_e
+}
+fn unload() -> Real {
+    Compact::default().unload
+}
+fn max_cycles() -> u32 {
+    Compact::default().max_cycles
+}
+
+impl PreparationSpec {
+    /// The default pluviation or compaction, by name.
+    pub fn named(name: &str) -> Option<PreparationSpec> {
+        match name {
+            "pluviation" => Some(PreparationSpec::Pluviation {
+                damping: fall_damping(),
+                ubf: fall_ubf(),
+            }),
+            "compaction" => Some(PreparationSpec::Compaction {
+                initial_void_ratio: initial_void_ratio(),
+                target_void_ratio: target_void_ratio(),
+                unload: unload(),
+                max_cycles: max_cycles(),
+            }),
+            _ => None,
+        }
+    }
+
+    /// `pluviation`, `compaction` or `packing`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PreparationSpec::Pluviation { .. } => "pluviation",
+            PreparationSpec::Compaction { .. } => "compaction",
+            PreparationSpec::Packing { .. } => "packing",
+        }
+    }
+}
+
+/// Isotropic consolidation: the fields of a `consolidate` stage, plus
+/// stepping by hand.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ConsolidationSpec {
+    /// Target p0' (Pa). Default 40 kPa.
+    pub p0: Real,
+    /// Load increment (Pa); 0: at once.
+    pub increment: Real,
+    /// Pause at each increment for the user (the console).
+    pub by_hand: bool,
+    /// Both wall stresses within this fraction. Default 0.01.
+    pub tolerance: Real,
+    /// Unbalanced-force ratio below this. Default 1e-3.
+    pub ubf: Real,
+    /// Largest wall speed (m/s). Default 0.02.
+    pub max_speed: Real,
+}
+
+impl Default for ConsolidationSpec {
+    fn default() -> Self {
+        let c = Consolidate::default();
+        ConsolidationSpec {
+            p0: c.p0,
+            increment: c.increment,
+            by_hand: false,
+            tolerance: c.tolerance,
+            ubf: c.ubf,
+            max_speed: c.max_speed,
+        }
+    }
+}
+
+impl ConsolidationSpec {
+    /// The consolidation stage.
+    pub fn stage(&self) -> Consolidate {
+        Consolidate {
+            p0: self.p0,
+            increment: self.increment,
+            tolerance: self.tolerance,
+            ubf: self.ubf,
+            max_speed: self.max_speed,
+            ..Consolidate::default()
+        }
+    }
+}
+
+/// Outputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSpec {
+    /// Steps between history rows. Default 1000.
+    pub record_every: u64,
+    /// Write `sample.svg` with force chains. Default true.
+    pub svg: bool,
+    /// Write `final.vtk` for ParaView. Default false.
+    pub vtk: bool,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec {
+            record_every: 1000,
+            svg: true,
+            vtk: false,
+        }
+    }
+}

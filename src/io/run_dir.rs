@@ -1,0 +1,115 @@
+//! The run directory: every file a run leaves, written by one writer for
+//! `grainlab run`, `resume`, every sweep job and the console's save. Each
+//! file is written atomically, and `summary.json` comes last, so a summary
+//! always speaks of files that are there.
+//!
+//! Files: `preset.toml` (when given), `history.csv`, `final_state.json` (a
+//! resumable checkpoint; also as `checkpoint.json` when asked),
+//! `final_packing.csv` and its `.box`, `sample.svg` and `final.vtk` when the
+//! preset asks, the cyclic figures `stress_path.svg` and `ru_gamma.svg`
+//! when the run has a cyclic stage, then `summary.json`.
+
+use super::figures;
+use super::output::{self, write_atomic};
+use super::preset::OutputSpec;
+use crate::protocol::Run;
+use std::path::Path;
+
+/// What the summary says about the run besides what the run knows.
+#[derive(Debug, Clone, Copy)]
+pub struct RunLabel<'a> {
+    /// The preset's title.
+    pub name: &'a str,
+    /// Where the preset came from.
+    pub preset_path: &'a str,
+    /// The seed.
+    pub seed: u64,
+    /// `finished`, `failed: …`, `saved`, …
+    pub status: &'a str,
+    /// Wall-clock seconds.
+    pub wall_s: f64,
+}
+
+/// Which optional files to write.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Extras<'a> {
+    /// The preset's text, as `preset.toml`.
+    pub preset_text: Option<&'a str>,
+    /// `sample.svg` with force chains.
+    pub svg: bool,
+    /// `final.vtk`.
+    pub vtk: bool,
+    /// The state also as `checkpoint.json`, for `grainlab resume`.
+    pub checkpoint: bool,
+}
+
+impl<'a> Extras<'a> {
+    /// The files a preset's `[output]` asks for.
+    pub fn of(output: &OutputSpec) -> Extras<'a> {
+        Extras {
+            svg: output.svg,
+            vtk: output.vtk,
+            ..Extras::default()
+        }
+    }
+}
+
+/// Writes the run directory `dir` (created if need be). Errors name the file.
+pub fn write(dir: &Path, run: &Run, label: RunLabel, extras: Extras) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+    let io = |name: &str, text: &str| {
+        write_atomic(&dir.join(name), text)
+            .map_err(|e| format!("{}: {e}", dir.join(name).display()))
+    };
+    if let Some(text) = extras.preset_text {
+        io("preset.toml", text)?;
+    }
+    io("history.csv", &output::history_csv(run))?;
+    let state = serde_json::to_string(&run.checkpoint()).expect("checkpoints serialise");
+    io("final_state.json", &state)?;
+    if extras.checkpoint {
+        io("checkpoint.json", &state)?;
+    }
+    let (csv, bx) = output::packing_csv(run.sim());
+    io("final_packing.csv", &csv)?;
+    if let Some(b) = bx {
+        io("final_packing.box", &b)?;
+    }
+    if extras.svg {
+        io("sample.svg", &output::sample_svg(run.sim(), label.name))?;
+    }
+    if extras.vtk {
+        io("final.vtk", &output::vtk(run.sim()))?;
+    }
+    if let Some(c) = run.cyclic_stage() {
+        io(
+            "stress_path.svg",
+            &figures::stress_path(
+                run.history(),
+                &format!("{} — effective stress path", label.name),
+                run.p0(),
+            ),
+        )?;
+        io(
+            "ru_gamma.svg",
+            &figures::ru_gamma(
+                run.history(),
+                &format!("{} — R_u and shear strain", label.name),
+                c.ru_limit,
+                c.strain_limit,
+            ),
+        )?;
+    }
+    let summary = output::summary(
+        run,
+        label.name,
+        label.preset_path,
+        label.seed,
+        label.status,
+        label.wall_s,
+    );
+    io(
+        "summary.json",
+        &serde_json::to_string_pretty(&summary).expect("summaries serialise"),
+    )
+}

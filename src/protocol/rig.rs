@@ -1,0 +1,243 @@
+//! [`Rig`]: what every stage acts on — the simulation, the material, the
+//! clock across rebuilt simulations, the history and events, the
+//! consolidation stress and the cyclic loading (the CSR and its pending
+//! change). A stage drives the rig; the run owns it and the stage list.
+
+use super::events::RunEvent;
+use super::history::{HistoryRow, Reference};
+use super::run::{Liquefaction, RunError};
+use crate::control::servo_all;
+use crate::math::{Real, Vec2};
+use crate::measure;
+use crate::prep::build::Orientation;
+use crate::scene::Scene;
+use crate::shapes::library::MaterialFile;
+use crate::sim::Simulation;
+use serde::{Deserialize, Serialize};
+
+/// The cyclic loading the run owns: the CSR in force while cycling, a
+/// change waiting for the next reversal, and the reversals so far.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Loading {
+    /// CSR in force (0 outside cyclic shear).
+    pub csr: Real,
+    /// A change asked for, applied at the next reversal (or when cycling starts).
+    pub pending_csr: Option<Real>,
+    /// Reversals so far in the current cyclic stage (half cycles).
+    pub reversals: u32,
+}
+
+impl Loading {
+    /// Load cycles, in halves.
+    pub fn cycles(&self) -> Real {
+        self.reversals as Real / 2.0
+    }
+}
+
+/// The simulation and everything a stage reads or writes besides its own state.
+pub struct Rig {
+    pub(crate) sim: Simulation,
+    pub(crate) material: Option<MaterialFile>,
+    pub(crate) d: RigData,
+}
+
+/// The serialisable part of a [`Rig`]: what a checkpoint stores beside
+/// the simulation's own checkpoint.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct RigData {
+    pub history: Vec<HistoryRow>,
+    pub record_every: u64,
+    /// Steps and time of the simulations replaced so far.
+    pub clock_steps: u64,
+    pub clock_time: Real,
+    /// Consolidation stress once reached (Pa); 0 before.
+    pub p0: Real,
+    /// Strains are measured from here: the box at the start of the stage,
+    /// and at the start of the run (or of the cropped pluviated sample).
+    pub reference: Reference,
+    pub events: Vec<RunEvent>,
+    pub by_hand: bool,
+    /// Consolidation by hand: held at an increment.
+    pub paused: bool,
+    pub orientation: Orientation,
+    pub seed: u64,
+    pub loading: Loading,
+    pub liquefaction: Option<Liquefaction>,
+    /// Stage index (from 0), for seeds and messages.
+    pub stage_index: usize,
+    /// Steps of the current stage so far.
+    pub stage_steps: u64,
+    /// Bumped whenever the grains' shapes or number change.
+    pub generation: u64,
+}
+
+impl Rig {
+    pub(crate) fn new(
+        sim: Simulation,
+        material: Option<MaterialFile>,
+        orientation: Orientation,
+        seed: u64,
+        record_every: u64,
+        by_hand: bool,
+    ) -> Rig {
+        let size = box_size(&sim);
+        Rig {
+            sim,
+            material,
+            d: RigData {
+                history: Vec::new(),
+                record_every,
+                clock_steps: 0,
+                clock_time: 0.0,
+                p0: 0.0,
+                reference: Reference {
+                    stage: size,
+                    run: size,
+                },
+                events: Vec::new(),
+                by_hand,
+                paused: false,
+                orientation,
+                seed,
+                loading: Loading::default(),
+                liquefaction: None,
+                stage_index: 0,
+                stage_steps: 0,
+                generation: 0,
+            },
+        }
+    }
+
+    /// Steps since the start of the run.
+    pub fn total_steps(&self) -> u64 {
+        self.d.clock_steps + self.sim.step_count()
+    }
+
+    /// Simulated time since the start of the run (s).
+    pub fn total_time(&self) -> Real {
+        self.d.clock_time + self.sim.time()
+    }
+
+    /// A history row measured now, tagged with `stage`.
+    pub fn measure(&self, stage: &str) -> HistoryRow {
+        let mut row = HistoryRow::measure(
+            &self.sim,
+            self.total_steps(),
+            self.total_time(),
+            stage,
+            self.d.loading.cycles(),
+            self.d.reference,
+            self.d.p0,
+        );
+        row.csr = self.d.loading.csr;
+        row
+    }
+
+    /// Records a history row now.
+    pub fn record(&mut self, stage: &str) {
+        let row = self.measure(stage);
+        self.d.history.push(row);
+    }
+
+    /// Logs an event.
+    pub fn event(&mut self, e: RunEvent) {
+        self.d.events.push(e);
+    }
+
+    /// Runs `n` steps of `stage`, recording a row whenever a recording
+    /// interval is crossed.
+    pub fn run_steps(&mut self, stage: &str, n: u64) -> Result<(), RunError> {
+        let before = self.total_steps() / self.d.record_every;
+        self.sim.run(n)?;
+        self.d.stage_steps += n;
+        if self.total_steps() / self.d.record_every > before {
+            self.record(stage);
+        }
+        Ok(())
+    }
+
+    /// Replaces the simulation (grains removed, resized or reshaped),
+    /// keeping the clock.
+    pub fn replace(&mut self, stage: &str, scene: Scene) -> Result<(), RunError> {
+        self.d.clock_steps += self.sim.step_count();
+        self.d.clock_time += self.sim.time();
+        self.sim = Simulation::new(scene).map_err(|e| stage_err(stage, e.to_string()))?;
+        self.d.generation += 1;
+        Ok(())
+    }
+
+    /// Grains scaled by `factor` about each grain's centre, at rest.
+    pub fn rescaled(&self, factor: Real) -> Scene {
+        let mut scene = self.sim.scene_now();
+        for g in scene.grains.iter_mut() {
+            for d in g.disks.iter_mut() {
+                d.offset *= factor;
+                d.radius *= factor;
+            }
+            g.true_area = g.true_area.map(|a| a * factor * factor);
+            g.vel = Vec2::zeros();
+            g.omega = 0.0;
+        }
+        scene
+    }
+
+    /// Every wall servo-controlled to `target` (Pa).
+    pub fn set_servo(&mut self, target: Real, max_speed: Real) {
+        if let Some(w) = self.sim.walls_mut() {
+            servo_all(w, target, max_speed);
+        }
+    }
+
+    /// Both mean wall stresses within `tolerance` of `target`, and the
+    /// unbalanced-force ratio below `ubf`.
+    pub fn at_equilibrium(&self, target: Real, tolerance: Real, ubf: Real) -> bool {
+        let Some(s) = measure::wall_stresses(&self.sim) else {
+            return false;
+        };
+        let (sx, sy) = (0.5 * (s[0] + s[1]), 0.5 * (s[2] + s[3]));
+        (sx - target).abs() <= tolerance * target
+            && (sy - target).abs() <= tolerance * target
+            && measure::unbalanced_force_ratio(&self.sim) < ubf
+    }
+
+    /// The message of a servo stage that ran out of steps.
+    pub fn not_reached(&self, target: Real, max_steps: u64) -> String {
+        let s = measure::wall_stresses(&self.sim).unwrap_or([0.0; 4]);
+        format!(
+            "did not reach {target:.0} Pa at equilibrium in {max_steps} steps: wall stresses {:.0?} Pa, unbalanced-force ratio {:.2e}",
+            s,
+            measure::unbalanced_force_ratio(&self.sim)
+        )
+    }
+
+    /// Void ratio now (NaN without walls).
+    pub fn void_ratio(&self) -> Real {
+        measure::void_ratio(&self.sim).unwrap_or(Real::NAN)
+    }
+
+    /// The box `(width, height)` now, `(1, 1)` without walls.
+    pub fn box_size(&self) -> (Real, Real) {
+        box_size(&self.sim)
+    }
+
+    /// Strains of the box since the stage began, compression positive:
+    /// `(eps_x, eps_y, eps_v)`, with `eps_v` the area strain.
+    pub fn stage_strains(&self) -> (Real, Real, Real) {
+        let (w, h) = self.box_size();
+        let (w0, h0) = self.d.reference.stage;
+        (1.0 - w / w0, 1.0 - h / h0, 1.0 - (w * h) / (w0 * h0))
+    }
+}
+
+/// The box `(width, height)` of a simulation, `(1, 1)` without walls.
+pub(crate) fn box_size(sim: &Simulation) -> (Real, Real) {
+    sim.walls().map_or((1.0, 1.0), |w| (w.width(), w.height()))
+}
+
+/// A stage's error.
+pub(crate) fn stage_err(stage: &str, message: impl Into<String>) -> RunError {
+    RunError::Stage {
+        stage: stage.to_string(),
+        message: message.into(),
+    }
+}

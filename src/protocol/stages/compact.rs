@@ -1,0 +1,143 @@
+//! Static compaction (SPEC §5): servo to `p0`; while the void ratio is
+//! above `target_e`, unload to `unload` and reload, at most `max_cycles`
+//! times. The void ratio reached is reported as it is, above or below.
+
+use super::consolidate::servo_checks;
+use super::{check, Stage};
+use crate::error::InputError;
+use crate::math::Real;
+use crate::protocol::events::RunEvent;
+use crate::protocol::rig::{stage_err, Rig};
+use crate::protocol::run::RunError;
+use serde::{Deserialize, Serialize};
+
+/// The compaction stage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Compact {
+    /// Stress (Pa), > 0. Default 40 kPa.
+    pub p0: Real,
+    /// Void ratio aimed at, (0, 2). Default 0.245 (paper).
+    pub target_e: Real,
+    /// Unloading stress (Pa), in (0, p0). Default 5 kPa.
+    pub unload: Real,
+    /// Most unload/reload cycles. Default 10.
+    pub max_cycles: u32,
+    /// As in `consolidate`. Default 0.01.
+    pub tolerance: Real,
+    /// As in `consolidate`. Default 1e-3.
+    pub ubf: Real,
+    /// As in `consolidate`. Default 0.02 m/s.
+    pub max_speed: Real,
+    /// Give up after this many steps. Default 20 000 000.
+    pub max_steps: u64,
+}
+
+impl Default for Compact {
+    fn default() -> Self {
+        let c = super::consolidate::Consolidate::default();
+        Compact {
+            p0: c.p0,
+            target_e: 0.245,
+            unload: 5e3,
+            max_cycles: 10,
+            tolerance: c.tolerance,
+            ubf: c.ubf,
+            max_speed: c.max_speed,
+            max_steps: c.max_steps,
+        }
+    }
+}
+
+/// Where compaction is in its cycles.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct CompactState {
+    /// Stress servoed to now (Pa).
+    pub target: Real,
+    /// Unloading (true) or loading.
+    pub unloading: bool,
+    /// Unload/reload cycles done.
+    pub cycles: u32,
+}
+
+impl Stage for Compact {
+    type State = CompactState;
+    const NAME: &'static str = "compact";
+
+    fn validate(&self, at: &str) -> Result<(), InputError> {
+        let f = |n: &str| format!("{at}.{n}");
+        check(
+            &f("p0"),
+            self.p0,
+            self.p0 > 0.0,
+            "must be finite and > 0 (Pa)",
+        )?;
+        check(
+            &f("target_e"),
+            self.target_e,
+            self.target_e > 0.0 && self.target_e < 2.0,
+            "must be in (0, 2)",
+        )?;
+        check(
+            &f("unload"),
+            self.unload,
+            self.unload > 0.0 && self.unload < self.p0,
+            "must be in (0, p0) (Pa)",
+        )?;
+        servo_checks(at, self.tolerance, self.ubf, self.max_speed, self.max_steps)
+    }
+
+    fn enter(&self, st: &mut CompactState, rig: &mut Rig) -> Result<(), RunError> {
+        st.target = self.p0;
+        rig.set_servo(self.p0, self.max_speed);
+        Ok(())
+    }
+
+    fn check(&self, st: &mut CompactState, rig: &mut Rig) -> Result<bool, RunError> {
+        if rig.at_equilibrium(st.target, self.tolerance, self.ubf) {
+            if st.unloading {
+                st.unloading = false;
+                st.target = self.p0;
+                rig.set_servo(self.p0, self.max_speed);
+            } else {
+                let e = rig.void_ratio();
+                rig.event(RunEvent::CompactionCycle {
+                    step: rig.total_steps(),
+                    stress: self.p0,
+                    cycles: st.cycles,
+                    e,
+                });
+                rig.record(Self::NAME);
+                if e <= self.target_e || st.cycles >= self.max_cycles {
+                    rig.d.p0 = self.p0;
+                    return Ok(true);
+                }
+                st.cycles += 1;
+                st.unloading = true;
+                st.target = self.unload;
+                rig.set_servo(self.unload, self.max_speed);
+            }
+        }
+        if rig.d.stage_steps >= self.max_steps {
+            return Err(stage_err(
+                Self::NAME,
+                rig.not_reached(st.target, self.max_steps),
+            ));
+        }
+        Ok(false)
+    }
+
+    fn describe(&self, st: Option<&CompactState>, _rig: &Rig) -> String {
+        format!(
+            "static compaction at {:.0} kPa, unload/reload towards e = {} ({} of {} cycles)",
+            self.p0 / 1e3,
+            self.target_e,
+            st.map_or(0, |s| s.cycles),
+            self.max_cycles
+        )
+    }
+
+    fn progress(&self, st: &CompactState, _rig: &Rig) -> f64 {
+        st.cycles as f64 / (self.max_cycles as f64 + 1.0)
+    }
+}

@@ -1,0 +1,175 @@
+//! Isotropic consolidation (SPEC §5): every wall servo-controlled to
+//! `p0`, at once or in `increment` steps, each held until both wall
+//! stresses are within `tolerance` of it and the unbalanced-force ratio is
+//! below `ubf`. Consolidation by hand pauses after each increment.
+
+use super::{check, check_steps, Stage};
+use crate::error::InputError;
+use crate::math::Real;
+use crate::measure;
+use crate::protocol::events::RunEvent;
+use crate::protocol::rig::{stage_err, Rig};
+use crate::protocol::run::RunError;
+use serde::{Deserialize, Serialize};
+
+/// The consolidation stage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Consolidate {
+    /// Target stress p0' (Pa), > 0. Default 40 kPa (paper).
+    pub p0: Real,
+    /// Load increment (Pa), in [0, p0]; 0 for one step. Default 0.
+    pub increment: Real,
+    /// Both wall stresses within this fraction of the target, (0, 0.5). Default 0.01.
+    pub tolerance: Real,
+    /// And the unbalanced-force ratio below this, (0, 1). Default 1e-3 (ours).
+    pub ubf: Real,
+    /// Largest wall speed (m/s), > 0. Default 0.02.
+    pub max_speed: Real,
+    /// Give up after this many steps. Default 20 000 000.
+    pub max_steps: u64,
+}
+
+impl Default for Consolidate {
+    fn default() -> Self {
+        Consolidate {
+            p0: 40e3,
+            increment: 0.0,
+            tolerance: 0.01,
+            ubf: 1e-3,
+            max_speed: 0.02,
+            max_steps: crate::protocol::recipe::MAX_STEPS,
+        }
+    }
+}
+
+/// The increment being held.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ConsolidateState {
+    /// Stress of the current increment (Pa).
+    pub target: Real,
+}
+
+/// The equilibrium and servo fields shared by consolidate and compact.
+pub(crate) fn servo_checks(
+    at: &str,
+    tolerance: Real,
+    ubf: Real,
+    max_speed: Real,
+    max_steps: u64,
+) -> Result<(), InputError> {
+    let f = |n: &str| format!("{at}.{n}");
+    check(
+        &f("tolerance"),
+        tolerance,
+        tolerance > 0.0 && tolerance < 0.5,
+        "must be in (0, 0.5)",
+    )?;
+    check(&f("ubf"), ubf, ubf > 0.0 && ubf < 1.0, "must be in (0, 1)")?;
+    check(
+        &f("max_speed"),
+        max_speed,
+        max_speed > 0.0,
+        "must be finite and > 0 (m/s)",
+    )?;
+    check_steps(&f("max_steps"), max_steps)
+}
+
+impl Stage for Consolidate {
+    type State = ConsolidateState;
+    const NAME: &'static str = "consolidate";
+
+    fn validate(&self, at: &str) -> Result<(), InputError> {
+        let f = |n: &str| format!("{at}.{n}");
+        check(
+            &f("p0"),
+            self.p0,
+            self.p0 > 0.0,
+            "must be finite and > 0 (Pa)",
+        )?;
+        check(
+            &f("increment"),
+            self.increment,
+            (0.0..=self.p0).contains(&self.increment),
+            "must be in [0, p0] (Pa)",
+        )?;
+        servo_checks(at, self.tolerance, self.ubf, self.max_speed, self.max_steps)
+    }
+
+    fn enter(&self, st: &mut ConsolidateState, rig: &mut Rig) -> Result<(), RunError> {
+        st.target = if self.increment > 0.0 {
+            self.increment.min(self.p0)
+        } else {
+            self.p0
+        };
+        rig.set_servo(st.target, self.max_speed);
+        Ok(())
+    }
+
+    fn check(&self, st: &mut ConsolidateState, rig: &mut Rig) -> Result<bool, RunError> {
+        if rig.at_equilibrium(st.target, self.tolerance, self.ubf) {
+            if st.target >= self.p0 {
+                rig.d.p0 = self.p0;
+                return Ok(true);
+            }
+            rig.event(RunEvent::IncrementReached {
+                step: rig.total_steps(),
+                target: st.target,
+                e: rig.void_ratio(),
+            });
+            rig.record(Self::NAME);
+            st.target = (st.target + self.increment).min(self.p0);
+            rig.set_servo(st.target, self.max_speed);
+            if rig.d.by_hand {
+                rig.d.paused = true;
+            }
+        }
+        if rig.d.stage_steps >= self.max_steps {
+            return Err(stage_err(
+                Self::NAME,
+                rig.not_reached(st.target, self.max_steps),
+            ));
+        }
+        Ok(false)
+    }
+
+    fn describe(&self, st: Option<&ConsolidateState>, rig: &Rig) -> String {
+        let kpa = |x: Real| x / 1e3;
+        match st {
+            Some(st) if rig.d.paused => format!(
+                "next increment: servo walls from {:.0} to {:.0} kPa of {:.0}, held until \
+                 within {:.1} % and UBF < {:.0e} (press i)",
+                kpa(st.target - self.increment),
+                kpa(st.target),
+                kpa(self.p0),
+                self.tolerance * 100.0,
+                self.ubf
+            ),
+            Some(st) => format!(
+                "consolidating: walls servo to {:.0} kPa, in steps of {:.0} kPa up to {:.0} kPa",
+                kpa(st.target),
+                kpa(if self.increment > 0.0 {
+                    self.increment
+                } else {
+                    self.p0
+                }),
+                kpa(self.p0)
+            ),
+            None if self.increment > 0.0 => format!(
+                "then {:.0} kPa steps to {:.0} kPa{}",
+                kpa(self.increment),
+                kpa(self.p0),
+                if rig.d.by_hand {
+                    ", each started by hand (i)"
+                } else {
+                    ""
+                }
+            ),
+            None => format!("then consolidation to {:.0} kPa", kpa(self.p0)),
+        }
+    }
+
+    fn progress(&self, _st: &ConsolidateState, rig: &Rig) -> f64 {
+        measure::wall_stresses(&rig.sim).map_or(0.0, |s| s.iter().sum::<Real>() / 4.0 / self.p0)
+    }
+}

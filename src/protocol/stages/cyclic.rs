@@ -1,0 +1,245 @@
+//! Undrained cyclic pure shear (SPEC §6): constant volume, stress-controlled
+//! to `±csr·p0'`, reversing at each peak, until liquefaction
+//! (`R_u ≥ ru_limit` or `|γ| > strain_limit`) or `max_cycles`. The CSR in
+//! force and a pending change belong to the run ([`crate::protocol::rig::Loading`]);
+//! a change applies at the next reversal.
+
+use super::{check, Stage};
+use crate::control::constant_volume::shear_at_constant_area;
+use crate::error::InputError;
+use crate::math::Real;
+use crate::measure;
+use crate::protocol::events::{Criterion, RunEvent};
+use crate::protocol::rig::{stage_err, Rig};
+use crate::protocol::run::{Liquefaction, RunError};
+use serde::{Deserialize, Serialize};
+
+/// The cyclic stage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Cyclic {
+    /// Cyclic stress ratio `τ_cyc/p0'`, (0, 2]. Default 0.16 (the paper's Fig. 9b).
+    pub csr: Real,
+    /// Most load cycles, [0.5, 1e5]. Default 50.
+    pub max_cycles: Real,
+    /// Pore-pressure ratio at liquefaction, (0, 1]. Default 0.9 (paper).
+    pub ru_limit: Real,
+    /// Shear strain at liquefaction, (0, 1). Default 0.15 (paper).
+    pub strain_limit: Real,
+    /// Largest inertial number `γ̇·d50·sqrt(ρ/p')`, (0, 0.1]. Default 1e-3 (ours).
+    pub inertial: Real,
+    /// Slowest speed near the peak, as a fraction of the fastest, (0, 1]. Default 0.05.
+    pub min_speed: Real,
+}
+
+impl Default for Cyclic {
+    fn default() -> Self {
+        Cyclic {
+            csr: 0.16,
+            max_cycles: 50.0,
+            ru_limit: 0.9,
+            strain_limit: 0.15,
+            inertial: 1e-3,
+            min_speed: 0.05,
+        }
+    }
+}
+
+/// What cycling remembers.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct CyclicState {
+    /// +1 compressing vertically, −1 horizontally.
+    pub direction: Real,
+    /// Area kept constant (m²).
+    pub area0: Real,
+    /// Area-weighted D50 of the sample (m).
+    pub d50: Real,
+    /// Void ratio at the start.
+    pub e0: Real,
+    /// Largest inertial number reached.
+    pub inertial_max: Real,
+}
+
+impl Stage for Cyclic {
+    type State = CyclicState;
+    const NAME: &'static str = "cyclic";
+
+    fn validate(&self, at: &str) -> Result<(), InputError> {
+        let f = |n: &str| format!("{at}.{n}");
+        let c = self;
+        check(
+            &f("csr"),
+            c.csr,
+            c.csr > 0.0 && c.csr <= 2.0,
+            "must be in (0, 2]",
+        )?;
+        check(
+            &f("max_cycles"),
+            c.max_cycles,
+            (0.5..=1e5).contains(&c.max_cycles),
+            "must be in [0.5, 1e5] (cycles)",
+        )?;
+        check(
+            &f("ru_limit"),
+            c.ru_limit,
+            c.ru_limit > 0.0 && c.ru_limit <= 1.0,
+            "must be in (0, 1]",
+        )?;
+        check(
+            &f("strain_limit"),
+            c.strain_limit,
+            c.strain_limit > 0.0 && c.strain_limit < 1.0,
+            "must be in (0, 1)",
+        )?;
+        check(
+            &f("inertial"),
+            c.inertial,
+            c.inertial > 0.0 && c.inertial <= 0.1,
+            "must be in (0, 0.1]",
+        )?;
+        check(
+            &f("min_speed"),
+            c.min_speed,
+            c.min_speed > 0.0 && c.min_speed <= 1.0,
+            "must be in (0, 1]",
+        )
+    }
+
+    fn enter(&self, st: &mut CyclicState, rig: &mut Rig) -> Result<(), RunError> {
+        if rig.d.p0 <= 0.0 {
+            return Err(stage_err(
+                Self::NAME,
+                "needs a consolidated sample: put a consolidate or compact stage before it",
+            ));
+        }
+        let Some(w) = rig.sim.walls() else {
+            return Err(stage_err(Self::NAME, "needs walls"));
+        };
+        st.area0 = w.area();
+        st.direction = 1.0;
+        rig.d.loading.csr = rig.d.loading.pending_csr.take().unwrap_or(self.csr);
+        let d: Vec<Real> = rig
+            .sim
+            .grains()
+            .area
+            .iter()
+            .map(|a| 2.0 * (a / std::f64::consts::PI).sqrt())
+            .collect();
+        st.d50 = crate::prep::psd::area_quantile(&d, 0.5);
+        st.e0 = rig.void_ratio();
+        Ok(())
+    }
+
+    /// Cycling is controlled step by step: the wall speeds follow the
+    /// stress, and the criteria are checked after every step.
+    fn step(
+        &self,
+        st: &mut CyclicState,
+        rig: &mut Rig,
+        n: u64,
+        _chunk_done: &mut u64,
+    ) -> Result<bool, RunError> {
+        for _ in 0..n {
+            if self.one_step(st, rig)? {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+
+    fn describe(&self, _st: Option<&CyclicState>, rig: &Rig) -> String {
+        format!(
+            "undrained cyclic shear at CSR {:.3} until R_u >= {} or |gamma| > {:.0} %",
+            rig.d.loading.csr,
+            self.ru_limit,
+            self.strain_limit * 100.0
+        )
+    }
+
+    fn progress(&self, _st: &CyclicState, rig: &Rig) -> f64 {
+        rig.d.loading.cycles() / self.max_cycles
+    }
+}
+
+impl Cyclic {
+    /// One step of undrained cyclic shear; true when the test ends.
+    fn one_step(&self, st: &mut CyclicState, rig: &mut Rig) -> Result<bool, RunError> {
+        let p0 = rig.d.p0;
+        let s = measure::wall_stresses(&rig.sim).unwrap_or([0.0; 4]);
+        let (sx, sy) = (0.5 * (s[0] + s[1]), 0.5 * (s[2] + s[3]));
+        let (p, tau) = (0.5 * (sx + sy), 0.5 * (sy - sx));
+        // Reverse at the peak; a CSR change takes effect here.
+        if st.direction * tau >= rig.d.loading.csr * p0 {
+            st.direction = -st.direction;
+            rig.d.loading.reversals += 1;
+            if let Some(c) = rig.d.loading.pending_csr.take() {
+                rig.event(RunEvent::CsrApplied {
+                    step: rig.total_steps(),
+                    from: rig.d.loading.csr,
+                    to: c,
+                    reversal: rig.d.loading.reversals,
+                });
+                rig.d.loading.csr = c;
+            }
+            rig.record(Self::NAME);
+            let row = rig.d.history.last().expect("a row was just recorded");
+            let (r_u, gamma) = (row.r_u, row.gamma);
+            rig.event(RunEvent::Reversal {
+                step: rig.total_steps(),
+                half_cycles: rig.d.loading.reversals,
+                r_u,
+                gamma,
+            });
+            if rig.d.loading.cycles() >= self.max_cycles {
+                self.end(st, rig, Criterion::NotLiquefied);
+                return Ok(true);
+            }
+        }
+        let tau_cyc = rig.d.loading.csr * p0;
+        // Fastest shear rate from the inertial-number limit, at the current
+        // mean stress (floored so that a liquefying sample still moves).
+        let rho = rig.sim.params().density;
+        let root = (rho / p.max(0.05 * p0)).sqrt();
+        let gdot_max = self.inertial / (st.d50 * root);
+        let frac = ((tau_cyc - st.direction * tau) / tau_cyc).clamp(self.min_speed, 1.0);
+        let gdot = frac * gdot_max;
+        st.inertial_max = st.inertial_max.max(gdot * st.d50 * root);
+        let dt = rig.sim.dt();
+        let (direction, area0) = (st.direction, st.area0);
+        if let Some(w) = rig.sim.walls_mut() {
+            shear_at_constant_area(w, gdot, direction, area0, dt);
+        }
+        rig.run_steps(Self::NAME, 1)?;
+        let s = measure::wall_stresses(&rig.sim).unwrap_or([0.0; 4]);
+        let p = 0.25 * s.iter().sum::<Real>();
+        let (ex, ey, _) = rig.stage_strains();
+        let gamma = ey - ex;
+        if (p0 - p) / p0 >= self.ru_limit {
+            self.end(st, rig, Criterion::PorePressure);
+            return Ok(true);
+        }
+        if gamma.abs() > self.strain_limit {
+            self.end(st, rig, Criterion::Strain);
+            return Ok(true);
+        }
+        Ok(false)
+    }
+
+    fn end(&self, st: &CyclicState, rig: &mut Rig, criterion: Criterion) {
+        let l = Liquefaction {
+            csr: rig.d.loading.csr,
+            p0: rig.d.p0,
+            e0: st.e0,
+            cycles: rig.d.loading.cycles(),
+            criterion,
+            inertial_max: st.inertial_max,
+        };
+        rig.event(RunEvent::Liquefied {
+            step: rig.total_steps(),
+            criterion,
+            cycles: l.cycles,
+            csr: l.csr,
+        });
+        rig.d.liquefaction = Some(l);
+    }
+}

@@ -1,0 +1,204 @@
+//! The stages of a protocol, one file each. Every stage is a spec struct
+//! (its preset fields, `Default` written once, units and ranges in the
+//! docs) with its own state, implementing [`Stage`]. [`StageSpec`] and
+//! [`StageState`] are one enum each over all stages, generated from the
+//! single list at the bottom of this file: adding a stage is its file plus
+//! one line there. The run dispatches over the enum by `match`; no trait
+//! objects are involved.
+
+pub mod compact;
+pub mod consolidate;
+pub mod convert;
+pub mod cyclic;
+pub mod grow;
+pub mod pluviate;
+pub mod relax;
+pub mod strain;
+
+use super::rig::{stage_err, Rig};
+use super::run::RunError;
+use crate::error::InputError;
+use crate::math::Real;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use std::fmt::Debug;
+
+/// Steps between checks of a stage's end condition.
+pub const CHUNK: u64 = 100;
+
+/// What a stage does: enter, step, say what it does, say how far it is.
+pub trait Stage {
+    /// What the stage remembers between steps (checkpointed).
+    type State: Debug + Clone + Default + PartialEq + Serialize + DeserializeOwned;
+    /// The stage's name in presets (`kind = …`) and in the history.
+    const NAME: &'static str;
+
+    /// Checks every field; `at` names the stage in messages.
+    fn validate(&self, at: &str) -> Result<(), InputError>;
+
+    /// Sets the stage up on the rig (drives, gravity, new grains).
+    fn enter(&self, _st: &mut Self::State, _rig: &mut Rig) -> Result<(), RunError> {
+        Ok(())
+    }
+
+    /// Runs up to `n` steps; true when the stage is done. By default the
+    /// steps run as they come and [`Stage::check`] is asked at whole
+    /// chunks of [`CHUNK`] steps from the stage's start (`chunk_done`
+    /// counts the steps of the chunk so far), however the run is advanced.
+    fn step(
+        &self,
+        st: &mut Self::State,
+        rig: &mut Rig,
+        n: u64,
+        chunk_done: &mut u64,
+    ) -> Result<bool, RunError> {
+        rig.run_steps(Self::NAME, n)?;
+        *chunk_done += n;
+        if *chunk_done < CHUNK {
+            return Ok(false);
+        }
+        *chunk_done = 0;
+        self.check(st, rig)
+    }
+
+    /// The end condition, asked at whole chunks; true when done.
+    fn check(&self, _st: &mut Self::State, _rig: &mut Rig) -> Result<bool, RunError> {
+        Ok(false)
+    }
+
+    /// What the stage does, in words: `st` is its state while it runs, and
+    /// `None` for a stage still to come.
+    fn describe(&self, st: Option<&Self::State>, rig: &Rig) -> String;
+
+    /// A rough fraction done, for progress bars.
+    fn progress(&self, st: &Self::State, rig: &Rig) -> f64;
+}
+
+/// Checks that `v` is finite and `ok`; else an out-of-range error.
+pub(crate) fn check(field: &str, v: Real, ok: bool, allowed: &str) -> Result<(), InputError> {
+    if v.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(InputError::range(field, v, allowed))
+    }
+}
+
+/// Checks a step count is at least 1.
+pub(crate) fn check_steps(field: &str, v: u64) -> Result<(), InputError> {
+    if v == 0 {
+        Err(InputError::range(field, v, "must be >= 1 (steps)"))
+    } else {
+        Ok(())
+    }
+}
+
+fn mismatch(name: &str) -> RunError {
+    stage_err(
+        name,
+        "the stage state does not belong to this stage (a damaged checkpoint?)",
+    )
+}
+
+macro_rules! stages {
+    ($( $(#[$doc:meta])* $variant:ident($ty:ty), )*) => {
+        /// One stage of a run, as a preset writes it (`kind = "…"`).
+        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+        #[serde(tag = "kind", rename_all = "snake_case")]
+        pub enum StageSpec {
+            $( $(#[$doc])* $variant($ty), )*
+        }
+
+        /// The state of the stage that is running.
+        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+        #[serde(rename_all = "snake_case")]
+        pub enum StageState {
+            $( #[doc = concat!("State of [`", stringify!($ty), "`].")] $variant(<$ty as Stage>::State), )*
+        }
+
+        impl StageSpec {
+            /// The stage's name in presets and the history.
+            pub fn name(&self) -> &'static str {
+                match self { $( StageSpec::$variant(_) => <$ty as Stage>::NAME, )* }
+            }
+
+            /// Checks every parameter; `at` names the stage in messages.
+            pub fn validate(&self, at: &str) -> Result<(), InputError> {
+                match self { $( StageSpec::$variant(s) => s.validate(at), )* }
+            }
+
+            /// The state the stage starts in.
+            pub fn fresh_state(&self) -> StageState {
+                match self { $( StageSpec::$variant(_) => StageState::$variant(Default::default()), )* }
+            }
+
+            /// Whether `st` is a state of this stage.
+            pub fn owns(&self, st: &StageState) -> bool {
+                match (self, st) {
+                    $( (StageSpec::$variant(_), StageState::$variant(_)) => true, )*
+                    #[allow(unreachable_patterns)]
+                    _ => false,
+                }
+            }
+
+            pub(crate) fn enter(&self, st: &mut StageState, rig: &mut Rig) -> Result<(), RunError> {
+                match (self, st) {
+                    $( (StageSpec::$variant(s), StageState::$variant(st)) => s.enter(st, rig), )*
+                    #[allow(unreachable_patterns)]
+                    _ => Err(mismatch(self.name())),
+                }
+            }
+
+            pub(crate) fn step(
+                &self,
+                st: &mut StageState,
+                rig: &mut Rig,
+                n: u64,
+                chunk_done: &mut u64,
+            ) -> Result<bool, RunError> {
+                match (self, st) {
+                    $( (StageSpec::$variant(s), StageState::$variant(st)) => s.step(st, rig, n, chunk_done), )*
+                    #[allow(unreachable_patterns)]
+                    _ => Err(mismatch(self.name())),
+                }
+            }
+
+            /// What the stage does, in words (`st`: its state while it runs).
+            pub fn describe(&self, st: Option<&StageState>, rig: &Rig) -> String {
+                match self {
+                    $( StageSpec::$variant(s) => s.describe(
+                        match st { Some(StageState::$variant(x)) => Some(x), _ => None },
+                        rig,
+                    ), )*
+                }
+            }
+
+            /// A rough fraction of the stage done.
+            pub fn progress(&self, st: &StageState, rig: &Rig) -> f64 {
+                match (self, st) {
+                    $( (StageSpec::$variant(s), StageState::$variant(st)) => s.progress(st, rig), )*
+                    #[allow(unreachable_patterns)]
+                    _ => 0.0,
+                }
+            }
+        }
+    };
+}
+
+stages! {
+    /// Dry pluviation: grains fall under gravity and settle, then are cropped.
+    Pluviate(pluviate::Pluviate),
+    /// Grains grow to full size in steps, relaxing each.
+    Grow(grow::Grow),
+    /// Circles become grains of the run's material.
+    Convert(convert::Convert),
+    /// Fixed walls, relax to equilibrium, or for a set number of steps or time.
+    Relax(relax::Relax),
+    /// Servo-controlled isotropic consolidation.
+    Consolidate(consolidate::Consolidate),
+    /// Static compaction with unload/reload cycles.
+    Compact(compact::Compact),
+    /// Walls at set strain rates to an axial or area strain.
+    Strain(strain::Strain),
+    /// Undrained cyclic pure shear.
+    Cyclic(cyclic::Cyclic),
+}
