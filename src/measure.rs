@@ -13,17 +13,33 @@ pub fn wall_stresses(sim: &Simulation) -> Option<[Real; 4]> {
     sim.walls().map(|w| WallSide::ALL.map(|s| w.stress(s, t)))
 }
 
-/// Love–Weber average stress of the grains over `area` (m², box area when
-/// `None`): `σ = −(1/(A·t)) Σ_grains Σ_contacts (x_c − X_g) ⊗ f_c`, wall
-/// contacts included. Compression positive; symmetric at equilibrium.
-pub fn stress_tensor(sim: &Simulation, area: Option<Real>) -> Option<Mat2> {
-    let area = area.or_else(|| sim.walls().map(|w| w.area()))?;
+/// `Σ_pairs (X_b − X_a) ⊗ f_a` over the grain–grain contacts.
+fn pair_moment(sim: &Simulation) -> Mat2 {
     let states = &sim.grains().state;
     let mut s = Mat2::zeros();
     for c in sim.pair_contacts() {
         let l = states[c.grain_b as usize].pos - states[c.grain_a as usize].pos;
         s += l * c.force_on_a.transpose();
     }
+    s
+}
+
+/// Mean stress of the grain–grain contacts alone over the box area (Pa),
+/// `p = −tr(Σ_pairs l ⊗ f)/(2·A·t)`: the pair virial LAMMPS's
+/// `compute stress/atom NULL pair` sums. Equals the walls' mean stress at
+/// equilibrium; `None` without walls.
+pub fn pair_pressure(sim: &Simulation) -> Option<Real> {
+    let area = sim.walls()?.area() * sim.params().thickness;
+    Some(-pair_moment(sim).trace() / (2.0 * area))
+}
+
+/// Love–Weber average stress of the grains over `area` (m², box area when
+/// `None`): `σ = −(1/(A·t)) Σ_grains Σ_contacts (x_c − X_g) ⊗ f_c`, wall
+/// contacts included. Compression positive; symmetric at equilibrium.
+pub fn stress_tensor(sim: &Simulation, area: Option<Real>) -> Option<Mat2> {
+    let area = area.or_else(|| sim.walls().map(|w| w.area()))?;
+    let states = &sim.grains().state;
+    let mut s = pair_moment(sim);
     let contacts = sim.contacts();
     let disks = sim.disks();
     let walls = sim.walls()?;

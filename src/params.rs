@@ -190,11 +190,13 @@ impl Params {
         }
         match self.dt {
             TimeStep::Auto { factor, .. } => {
-                if !(factor.is_finite() && factor > 0.0 && factor <= 2.0) {
+                // Above about 1.4 the leapfrog goes unstable; up to 4 is
+                // allowed so that the instability can be shown.
+                if !(factor.is_finite() && factor > 0.0 && factor <= 4.0) {
                     return Err(InputError::range(
                         "dt.factor",
                         factor,
-                        "must be in (0, 2] (fraction of the critical step)",
+                        "must be in (0, 4] (fraction of the critical step)",
                     ));
                 }
             }

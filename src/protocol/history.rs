@@ -71,10 +71,13 @@ pub struct HistoryRow {
     /// Area strain since the run started.
     #[serde(default)]
     pub eps_v_total: Real,
+    /// Mean stress of the grain–grain contacts alone (Pa): the pair virial.
+    #[serde(default)]
+    pub p_contacts: Real,
 }
 
 /// The CSV header, SPEC §7 order.
-pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt,CSR,eps_v,eps_x_total,eps_y_total,eps_v_total";
+pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt,CSR,eps_v,eps_x_total,eps_y_total,eps_v_total,p_contacts";
 
 impl HistoryRow {
     /// Measures a row. `reference` holds the boxes strains are measured
@@ -126,13 +129,14 @@ impl HistoryRow {
             eps_x_total: total.0,
             eps_y_total: total.1,
             eps_v_total: total.2,
+            p_contacts: measure::pair_pressure(sim).unwrap_or(0.0),
         }
     }
 
     /// The row as CSV.
     pub fn csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.step,
             self.time,
             self.stage,
@@ -155,7 +159,8 @@ impl HistoryRow {
             self.eps_v,
             self.eps_x_total,
             self.eps_y_total,
-            self.eps_v_total
+            self.eps_v_total,
+            self.p_contacts
         )
     }
 }

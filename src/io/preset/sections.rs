@@ -82,7 +82,7 @@ pub struct DampingSpec {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DtSpec {
-    /// Fraction of the critical step, (0, 2]. Default 0.8.
+    /// Fraction of the critical step, (0, 4]. Default 0.8.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub factor: Option<Real>,
     /// Which critical step: `clump` (default) or the paper's `disk`.

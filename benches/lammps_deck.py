@@ -1,0 +1,64 @@
+"""Writes the LAMMPS deck of presets/lammps_deck.toml for a packing (SPEC §8):
+no gravity, 2,000 steps at rest, then four frictionless granular walls moving
+inward at strain rate RATE until the area strain reaches EV. Prints p (from
+the pair virial over the walls' current area) and the area strain every 1000
+steps. usage: lammps_deck.py CSV OUT [RATE] [EV]"""
+import csv, math, os, sys
+
+src, out = sys.argv[1], sys.argv[2]
+rate = float(sys.argv[3]) if len(sys.argv) > 3 else 1.0
+ev = float(sys.argv[4]) if len(sys.argv) > 4 else 0.03
+rows = list(csv.DictReader(open(src)))
+xlo, xhi, ylo, yhi = map(float, open(os.path.splitext(src)[0] + ".box").read().split())
+W, H = xhi - xlo, yhi - ylo
+rho, relax, dt = 2650.0, 2000, 1.8249e-7
+# Walls at constant speed 0.5*rate*L: the area strain 1-(1-rate t)^2 reaches EV at
+t_end = (1 - math.sqrt(1 - ev)) / rate
+steps = relax + int(math.ceil(t_end / dt / 1000.0)) * 1000 + 1000
+pad = 1e-3  # the simulation box is a little larger than the walls
+with open(out + ".data", "w") as f:
+    f.write("grainlab deck packing\n\n%d atoms\n1 atom types\n\n" % len(rows))
+    f.write("%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n"
+            % (xlo - pad, xhi + pad, ylo - pad, yhi + pad))
+    for k, r in enumerate(rows, 1):
+        f.write("%d 1 %.17g %.17g %.17g %.17g 0\n" % (k, 2 * float(r["r"]), rho, float(r["x"]), float(r["y"])))
+move = f"0.5*{rate!r}*(step>{relax})*(step-{relax})*{dt!r}"
+with open(out + ".in", "w") as f:
+    f.write(f"""units si
+dimension 2
+boundary f f p
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+read_data {out}.data
+set type 1 density/disc {rho}
+pair_style gran/hooke/history 1e8 1e8 333942 0 0.25 0
+pair_coeff * *
+neighbor 4e-5 bin
+neigh_modify delay 0 every 1 check yes
+fix nve all nve/sphere disc
+fix 2d all enforce2d
+timestep {dt!r}
+variable dx equal "{move}*{W!r}"
+variable dy equal "{move}*{H!r}"
+variable mdx equal "-v_dx"
+variable mdy equal "-v_dy"
+region wl plane {xlo!r} 0 0 1 0 0 side in move v_dx NULL NULL units box
+region wr plane {xhi!r} 0 0 -1 0 0 side in move v_mdx NULL NULL units box
+region wb plane 0 {ylo!r} 0 0 1 0 side in move NULL v_dy NULL units box
+region wt plane 0 {yhi!r} 0 0 -1 0 side in move NULL v_mdy NULL units box
+fix fwl all wall/gran/region hooke 1e8 0 333942 0 0 0 region wl
+fix fwr all wall/gran/region hooke 1e8 0 333942 0 0 0 region wr
+fix fwb all wall/gran/region hooke 1e8 0 333942 0 0 0 region wb
+fix fwt all wall/gran/region hooke 1e8 0 333942 0 0 0 region wt
+compute st all stress/atom NULL pair
+compute sxx all reduce sum c_st[1]
+compute syy all reduce sum c_st[2]
+variable area equal "({W!r}-2*v_dx)*({H!r}-2*v_dy)"
+variable ev equal "1-v_area/({W!r}*{H!r})"
+variable p equal "-(c_sxx+c_syy)/(2*v_area)"
+thermo_style custom step v_ev v_p
+thermo_modify format float %.10g
+thermo 1000
+run {steps}
+""")

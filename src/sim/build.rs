@@ -1,0 +1,281 @@
+//! Building a [`Simulation`]: from a scene, or from a checkpoint, both
+//! through one constructor; and the scene it is now.
+
+use super::blocks::team;
+use super::checkpoint::CheckpointGrain;
+use super::*;
+
+/// Appends a grain (state and fixed part, disk offsets about its centre of
+/// mass) and its disks.
+pub(super) fn push_grain(
+    grains: &mut Grains,
+    disks: &mut Disks,
+    g: &CheckpointGrain,
+    state: GrainState,
+) {
+    let k = grains.len() as u32;
+    grains.state.push(state);
+    grains.mass.push(g.mass);
+    grains.inertia.push(g.inertia);
+    grains
+        .inv_mass
+        .push(if g.kinematic { 0.0 } else { 1.0 / g.mass });
+    grains
+        .inv_inertia
+        .push(if g.kinematic { 0.0 } else { 1.0 / g.inertia });
+    grains.area.push(g.area);
+    grains.kinematic.push(g.kinematic);
+    let r_grain = (g.area / std::f64::consts::PI).sqrt();
+    for (d, m) in g.disks.iter().zip(&g.paper_mass) {
+        disks.grain.push(k);
+        disks.offset.push(d.offset);
+        disks.paper_mass.push(*m);
+        disks.radius.push(d.radius);
+        disks.grain_radius.push(r_grain.max(d.radius));
+        disks.kin.push(DiskKin {
+            r: d.radius,
+            ..Default::default()
+        });
+    }
+    grains.disk_start.push(disks.len() as u32);
+}
+
+pub(super) fn validate_drive(side: WallSide, drive: WallDrive) -> Result<(), InputError> {
+    let name = side.name();
+    match drive {
+        WallDrive::Fixed => Ok(()),
+        WallDrive::Velocity(v) if v.is_finite() => Ok(()),
+        WallDrive::Velocity(v) => Err(InputError::range(
+            &format!("walls.{name}.velocity"),
+            v,
+            "must be finite (m/s)",
+        )),
+        WallDrive::Servo(s) => {
+            if !(s.target.is_finite() && s.target > 0.0) {
+                return Err(InputError::range(
+                    &format!("walls.{name}.servo.target"),
+                    s.target,
+                    "must be finite and > 0 (Pa)",
+                ));
+            }
+            if !(s.gain.is_finite() && s.gain > 0.0 && s.gain <= 1.0) {
+                return Err(InputError::range(
+                    &format!("walls.{name}.servo.gain"),
+                    s.gain,
+                    "must be in (0, 1]",
+                ));
+            }
+            if !(s.max_speed.is_finite() && s.max_speed > 0.0) {
+                return Err(InputError::range(
+                    &format!("walls.{name}.servo.max_speed"),
+                    s.max_speed,
+                    "must be finite and > 0 (m/s)",
+                ));
+            }
+            Ok(())
+        }
+    }
+}
+
+impl Simulation {
+    /// Builds a simulation from a scene, checking every input.
+    pub fn new(scene: Scene) -> Result<Simulation, InputError> {
+        let Scene {
+            params,
+            grains: specs,
+            walls,
+        } = scene;
+        params.validate()?;
+        if specs.is_empty() {
+            return Err(InputError::Scene("the scene has no grains".into()));
+        }
+        let mut grains = Grains::default();
+        let mut disks = Disks::default();
+        grains.disk_start.push(0);
+        for (g, spec) in specs.iter().enumerate() {
+            spec.validate(g)?;
+            let union_area = clump::union_moments(&spec.disks).area;
+            let area = spec.true_area.unwrap_or(union_area);
+            let mp = clump::mass_properties(
+                &spec.disks,
+                params.mass_model,
+                params.density,
+                params.thickness,
+                Some(area),
+            );
+            let (sin, cos) = spec.theta.sin_cos();
+            let pos = spec.pos + rotate(cos, sin, mp.centroid);
+            let state = GrainState {
+                pos,
+                vel: spec.vel,
+                theta: spec.theta,
+                omega: spec.omega,
+                cos,
+                sin,
+            };
+            let fixed = CheckpointGrain {
+                disks: spec
+                    .disks
+                    .iter()
+                    .map(|d| DiskShape {
+                        offset: d.offset - mp.centroid,
+                        radius: d.radius,
+                    })
+                    .collect(),
+                mass: mp.mass,
+                inertia: mp.inertia,
+                area,
+                kinematic: spec.kinematic,
+                paper_mass: clump::paper_disk_masses(
+                    &spec.disks,
+                    params.density,
+                    params.thickness,
+                    area,
+                )
+                .collect(),
+            };
+            push_grain(&mut grains, &mut disks, &fixed, state);
+        }
+        if let Some(w) = &walls {
+            Walls::new(w.pos)?;
+            for side in WallSide::ALL {
+                validate_drive(side, w.drive[side as usize])?;
+            }
+        }
+        let mean_d = 2.0 * disks.kin.iter().map(|k| k.r).sum::<Real>() / disks.len() as Real;
+        let r_min = disks
+            .kin
+            .iter()
+            .map(|k| k.r)
+            .fold(Real::INFINITY, Real::min);
+        let kinematic_list = (0..grains.len() as u32)
+            .filter(|&g| grains.kinematic[g as usize])
+            .collect();
+        let n_disks = disks.len();
+        let mut sim = Simulation {
+            params,
+            grains,
+            disks,
+            walls,
+            contacts: Contacts::default(),
+            broad: BroadPhase::default(),
+            fresh_pairs: Vec::new(),
+            fresh_walls: Vec::new(),
+            wall_build_pos: [0.0; 4],
+            skin: params.skin_factor * mean_d,
+            max_disp2: 0.0,
+            step: 0,
+            time: 0.0,
+            dt: 0.0,
+            dt_limiter: 0,
+            stepper: TimeStepper::default(),
+            guard: EnergyGuard {
+                floor: 1e-12 * params.kn * r_min * r_min,
+                ..Default::default()
+            },
+            kinematic_list,
+            team: None,
+            timers: StageTimers::default(),
+            rebuilds: 0,
+            rebuilt: false,
+        };
+        for d in 0..n_disks {
+            let g = sim.disks.grain[d] as usize;
+            place(
+                &mut sim.disks.kin[d],
+                &sim.grains.state[g],
+                sim.disks.offset[d],
+            );
+        }
+        sim.contacts.loads.resize(n_disks, Default::default());
+        sim.rebuild();
+        sim.team = team(sim.contacts.blocks())?;
+        sim.dt = match params.dt {
+            TimeStep::Fixed(dt) => dt,
+            TimeStep::Auto { factor, .. } => factor * sim.critical_step().0,
+        };
+        Ok(sim)
+    }
+
+    /// Continues from a checkpoint.
+    pub fn restore(c: Checkpoint) -> Result<Simulation, InputError> {
+        c.params.validate()?;
+        let mut grains = Grains::default();
+        let mut disks = Disks::default();
+        grains.disk_start.push(0);
+        for (k, spec) in c.specs.iter().enumerate() {
+            let s = c
+                .states
+                .get(k)
+                .ok_or_else(|| InputError::Scene("checkpoint: grain states missing".into()))?;
+            push_grain(&mut grains, &mut disks, spec, *s);
+        }
+        if c.build_pos.len() != disks.len() {
+            return Err(InputError::Scene("checkpoint: disk count mismatch".into()));
+        }
+        for d in 0..disks.len() {
+            let g = disks.grain[d] as usize;
+            place(&mut disks.kin[d], &grains.state[g], disks.offset[d]);
+            disks.kin[d].p0 = c.build_pos[d];
+        }
+        let kinematic_list = (0..grains.len() as u32)
+            .filter(|&g| grains.kinematic[g as usize])
+            .collect();
+        let n = disks.len();
+        let mut sim = Simulation {
+            params: c.params,
+            grains,
+            disks,
+            walls: c.walls,
+            contacts: Contacts::default(),
+            broad: BroadPhase::default(),
+            fresh_pairs: c.pairs,
+            fresh_walls: c.wall_candidates,
+            wall_build_pos: c.wall_build_pos,
+            skin: c.skin,
+            max_disp2: c.max_disp2,
+            step: c.step,
+            time: c.time,
+            dt: c.dt,
+            dt_limiter: c.dt_limiter,
+            stepper: TimeStepper::default(),
+            guard: c.guard,
+            kinematic_list,
+            team: None,
+            timers: StageTimers::default(),
+            rebuilds: c.rebuilds,
+            rebuilt: false,
+        };
+        sim.contacts.merge_pairs(&mut sim.fresh_pairs, n);
+        sim.contacts.set_walls(&mut sim.fresh_walls, n);
+        sim.contacts.loads.resize(n, Default::default());
+        sim.set_blocks();
+        sim.team = team(sim.contacts.blocks())?;
+        Ok(sim)
+    }
+
+    /// The current configuration as a scene (poses and velocities kept,
+    /// contact history dropped), e.g. to remove or resize grains.
+    pub fn scene_now(&self) -> Scene {
+        let g = &self.grains;
+        let grains = (0..g.len())
+            .map(|k| {
+                let s = &g.state[k];
+                GrainSpec {
+                    disks: self.disk_shapes(k),
+                    pos: s.pos,
+                    theta: s.theta,
+                    vel: s.vel,
+                    omega: s.omega,
+                    kinematic: g.kinematic[k],
+                    true_area: Some(g.area[k]),
+                }
+            })
+            .collect();
+        Scene {
+            params: self.params,
+            grains,
+            walls: self.walls.clone(),
+        }
+    }
+}

@@ -1,0 +1,85 @@
+//! Checkpoints: everything needed to continue a simulation exactly where
+//! it stopped (restoring and stepping gives the same bits as never
+//! stopping).
+
+use super::*;
+
+/// Everything needed to continue a simulation exactly where it stopped:
+/// restoring it and stepping gives the same bits as never stopping.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Checkpoint {
+    pub(super) params: Params,
+    pub(super) specs: Vec<CheckpointGrain>,
+    pub(super) states: Vec<GrainState>,
+    pub(super) build_pos: Vec<Vec2>,
+    pub(super) walls: Option<Walls>,
+    pub(super) wall_build_pos: [Real; 4],
+    pub(super) pairs: Vec<Pair>,
+    pub(super) wall_candidates: Vec<WallCandidate>,
+    pub(super) skin: Real,
+    pub(super) max_disp2: Real,
+    pub(super) step: u64,
+    pub(super) time: Real,
+    pub(super) dt: Real,
+    pub(super) dt_limiter: u32,
+    pub(super) guard: EnergyGuard,
+    pub(super) rebuilds: u64,
+}
+
+/// The fixed part of one grain in a checkpoint.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub(super) struct CheckpointGrain {
+    pub(super) disks: Vec<DiskShape>,
+    pub(super) mass: Real,
+    pub(super) inertia: Real,
+    pub(super) area: Real,
+    pub(super) kinematic: bool,
+    pub(super) paper_mass: Vec<Real>,
+}
+
+impl Simulation {
+    /// The member disks of grain `k` in its frame.
+    pub(super) fn disk_shapes(&self, k: usize) -> Vec<DiskShape> {
+        self.grains
+            .disks(k)
+            .map(|i| DiskShape {
+                offset: self.disks.offset[i],
+                radius: self.disks.radius[i],
+            })
+            .collect()
+    }
+
+    /// A checkpoint of the whole state.
+    pub fn checkpoint(&self) -> Checkpoint {
+        let g = &self.grains;
+        let d = &self.disks;
+        let specs = (0..g.len())
+            .map(|k| CheckpointGrain {
+                disks: self.disk_shapes(k),
+                mass: g.mass[k],
+                inertia: g.inertia[k],
+                area: g.area[k],
+                kinematic: g.kinematic[k],
+                paper_mass: g.disks(k).map(|i| d.paper_mass[i]).collect(),
+            })
+            .collect();
+        Checkpoint {
+            params: self.params,
+            specs,
+            states: g.state.clone(),
+            build_pos: d.kin.iter().map(|k| k.p0).collect(),
+            walls: self.walls.clone(),
+            wall_build_pos: self.wall_build_pos,
+            pairs: self.contacts.pairs.clone(),
+            wall_candidates: self.contacts.walls.clone(),
+            skin: self.skin,
+            max_disp2: self.max_disp2,
+            step: self.step,
+            time: self.time,
+            dt: self.dt,
+            dt_limiter: self.dt_limiter,
+            guard: self.guard,
+            rebuilds: self.rebuilds,
+        }
+    }
+}

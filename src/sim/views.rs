@@ -1,0 +1,133 @@
+//! What the simulation shows outside: stage timers, contact views, loads
+//! on a grain, and its heap use.
+
+use super::*;
+
+/// Wall-clock time spent in each stage of the step since the start.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimers {
+    /// Neighbour-list rebuilds.
+    pub update_neighbors: Duration,
+    /// Contact forces and time-step refresh.
+    pub compute_contacts: Duration,
+    /// Wall drives.
+    pub apply_controllers: Duration,
+    /// Force gathering, leapfrog and disk placement.
+    pub integrate: Duration,
+    /// Energy checks.
+    pub measure: Duration,
+}
+
+/// One grain–grain contact point, for measurements and drawing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactView {
+    /// First disk.
+    pub disk_a: u32,
+    /// Second disk.
+    pub disk_b: u32,
+    /// Grain of the first disk.
+    pub grain_a: u32,
+    /// Grain of the second disk.
+    pub grain_b: u32,
+    /// Contact point (m).
+    pub point: Vec2,
+    /// Unit normal from `a` to `b` at the current positions (for drawing).
+    pub normal: Vec2,
+    /// Force on `a` (N) as evaluated this step; `b` gets the opposite.
+    pub force_on_a: Vec2,
+    /// Normal force, compression positive (N), as evaluated.
+    pub normal_force: Real,
+    /// Shear force on `a` along the tangent `t = (−n_y, n_x)` (N).
+    pub shear_force: Real,
+    /// Overlap (m).
+    pub overlap: Real,
+}
+
+impl Simulation {
+    /// Time per stage so far.
+    pub fn timers(&self) -> StageTimers {
+        self.timers
+    }
+    /// Neighbour-list builds so far (including the first).
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+    /// Verlet skin (m).
+    pub fn skin(&self) -> Real {
+        self.skin
+    }
+
+    /// The grain–grain contacts in touch (overlap > 0) this step.
+    pub fn pair_contacts(&self) -> impl Iterator<Item = ContactView> + '_ {
+        let kin = &self.disks.kin;
+        self.contacts
+            .pairs
+            .iter()
+            .zip(&self.contacts.forces)
+            .filter(|(_, f)| f.delta > 0.0)
+            .map(move |(p, f)| {
+                let (a, b) = (kin[p.i as usize], kin[p.j as usize]);
+                let normal = (b.p - a.p).normalize();
+                ContactView {
+                    disk_a: p.i,
+                    disk_b: p.j,
+                    grain_a: self.disks.grain[p.i as usize],
+                    grain_b: self.disks.grain[p.j as usize],
+                    point: a.p + (a.r - 0.5 * f.delta) * normal,
+                    normal,
+                    force_on_a: f.f,
+                    normal_force: f.normal_force(p.hist, normal),
+                    shear_force: p.hist,
+                    overlap: f.delta,
+                }
+            })
+    }
+
+    /// The resultant contact force and torque on grain `g` in the last step
+    /// (gravity not included; walls included).
+    pub fn contact_resultant(&self, g: usize) -> (Vec2, Real) {
+        contact_resultant(
+            g,
+            &self.grains.state[g],
+            &self.grains.disk_start,
+            &self.disks.offset,
+            &self.contacts.loads,
+            0,
+        )
+    }
+
+    /// The resultant force on grain `g` in the last step: contacts and
+    /// gravity (not on kinematic grains), before damping (N).
+    pub fn unbalanced_force(&self, g: usize) -> Vec2 {
+        let f = self.contact_resultant(g).0;
+        if self.grains.kinematic[g] {
+            f
+        } else {
+            f + self.grains.mass[g] * self.params.gravity
+        }
+    }
+
+    /// Bytes of heap the simulation holds (state, contacts, scratch).
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let g = &self.grains;
+        let d = &self.disks;
+        g.state.capacity() * size_of::<GrainState>()
+            + (g.mass.capacity()
+                + g.inv_mass.capacity()
+                + g.inertia.capacity()
+                + g.inv_inertia.capacity()
+                + g.area.capacity())
+                * 8
+            + g.kinematic.capacity()
+            + g.disk_start.capacity() * 4
+            + d.kin.capacity() * size_of::<DiskKin>()
+            + d.grain.capacity() * 4
+            + d.offset.capacity() * 16
+            + d.paper_mass.capacity() * 8
+            + self.contacts.heap_bytes()
+            + self.broad.heap_bytes()
+            + self.fresh_pairs.capacity() * size_of::<Pair>()
+            + self.fresh_walls.capacity() * size_of::<WallCandidate>()
+    }
+}
