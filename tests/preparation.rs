@@ -116,7 +116,13 @@ fn pluviation_switches_gravity_off_afterwards() {
         ..Pluviate::default()
     })];
     let mut run = Run::new(scene, stages, Some(m), Orientation::Random, 2, 1000, false).unwrap();
+    assert_eq!(run.generation(), 0);
     run.run_to_end().unwrap();
+    assert_eq!(
+        run.generation(),
+        2,
+        "gravity on and the crop each rebuild the grains: the console refetches shapes"
+    );
     assert_eq!(run.sim().params().gravity, grainlab::Vec2::zeros());
     let top = run.sim().walls().unwrap().pos[3];
     assert!(

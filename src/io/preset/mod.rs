@@ -62,13 +62,26 @@ fn one() -> u64 {
     1
 }
 
-/// The line of `key` under `[table]` in a TOML text, for messages.
+/// The line of `key` under `[table]` in a TOML text, for messages;
+/// `stage[k]` is the k-th `[[stage]]` table (from 0).
 fn line_of(text: &str, table: &str, key: &str) -> Option<usize> {
+    let array = table
+        .strip_suffix(']')
+        .and_then(|t| t.split_once('['))
+        .and_then(|(name, k)| Some((name, k.parse::<usize>().ok()?)));
     let mut in_table = table.is_empty();
+    let mut seen = 0;
     for (k, line) in text.lines().enumerate() {
         let t = line.trim();
         if t.starts_with('[') {
-            in_table = t.trim_start_matches('[').trim_end_matches(']').trim() == table;
+            in_table = match array {
+                Some((name, index)) if t == format!("[[{name}]]") => {
+                    seen += 1;
+                    seen == index + 1
+                }
+                Some(_) => false,
+                None => t.trim_start_matches('[').trim_end_matches(']').trim() == table,
+            };
             continue;
         }
         if in_table && t.split('=').next().map(str::trim) == Some(key) {

@@ -3,7 +3,7 @@
 //! times. The void ratio reached is reported as it is, above or below.
 
 use super::consolidate::servo_checks;
-use super::{check, Stage};
+use super::{check, check_stress, Stage};
 use crate::error::InputError;
 use crate::math::Real;
 use crate::protocol::events::RunEvent;
@@ -66,12 +66,7 @@ impl Stage for Compact {
 
     fn validate(&self, at: &str) -> Result<(), InputError> {
         let f = |n: &str| format!("{at}.{n}");
-        check(
-            &f("p0"),
-            self.p0,
-            self.p0 > 0.0,
-            "must be finite and > 0 (Pa)",
-        )?;
+        check_stress(&f("p0"), self.p0)?;
         check(
             &f("target_e"),
             self.target_e,

@@ -3,7 +3,7 @@
 //! stresses are within `tolerance` of it and the unbalanced-force ratio is
 //! below `ubf`. Consolidation by hand pauses after each increment.
 
-use super::{check, check_steps, Stage};
+use super::{check, check_steps, check_stress, check_ubf, Stage};
 use crate::error::InputError;
 use crate::math::Real;
 use crate::measure;
@@ -65,7 +65,7 @@ pub(crate) fn servo_checks(
         tolerance > 0.0 && tolerance < 0.5,
         "must be in (0, 0.5)",
     )?;
-    check(&f("ubf"), ubf, ubf > 0.0 && ubf < 1.0, "must be in (0, 1)")?;
+    check_ubf(&f("ubf"), ubf)?;
     check(
         &f("max_speed"),
         max_speed,
@@ -81,12 +81,7 @@ impl Stage for Consolidate {
 
     fn validate(&self, at: &str) -> Result<(), InputError> {
         let f = |n: &str| format!("{at}.{n}");
-        check(
-            &f("p0"),
-            self.p0,
-            self.p0 > 0.0,
-            "must be finite and > 0 (Pa)",
-        )?;
+        check_stress(&f("p0"), self.p0)?;
         check(
             &f("increment"),
             self.increment,

@@ -83,6 +83,16 @@ pub(crate) fn check(field: &str, v: Real, ok: bool, allowed: &str) -> Result<(),
     }
 }
 
+/// Checks an unbalanced-force ratio threshold, in (0, 1).
+pub(crate) fn check_ubf(field: &str, v: Real) -> Result<(), InputError> {
+    check(field, v, v > 0.0 && v < 1.0, "must be in (0, 1)")
+}
+
+/// Checks a stress, finite and > 0 (Pa).
+pub(crate) fn check_stress(field: &str, v: Real) -> Result<(), InputError> {
+    check(field, v, v > 0.0, "must be finite and > 0 (Pa)")
+}
+
 /// Checks a step count is at least 1.
 pub(crate) fn check_steps(field: &str, v: u64) -> Result<(), InputError> {
     if v == 0 {

@@ -3,7 +3,7 @@
 //! removed, the top wall is put on the highest grain left, and gravity and
 //! the quasi-static damping come back.
 
-use super::{check, check_steps, Stage};
+use super::{check, check_steps, check_ubf, Stage};
 use crate::error::InputError;
 use crate::math::{Real, Vec2};
 use crate::measure;
@@ -67,12 +67,7 @@ impl Stage for Pluviate {
             (0.0..1.0).contains(&self.damping),
             "must be in [0, 1)",
         )?;
-        check(
-            &f("ubf"),
-            self.ubf,
-            self.ubf > 0.0 && self.ubf < 1.0,
-            "must be in (0, 1)",
-        )?;
+        check_ubf(&f("ubf"), self.ubf)?;
         check_steps(&f("max_steps"), self.max_steps)
     }
 

@@ -3,7 +3,7 @@
 //! `time` seconds of simulated time — the last two reproduce a LAMMPS or
 //! YADE deck's `run N` exactly, whether or not grains touch.
 
-use super::{check, check_steps, Stage};
+use super::{check, check_steps, check_ubf, Stage};
 use crate::error::InputError;
 use crate::math::Real;
 use crate::measure;
@@ -52,12 +52,7 @@ impl Stage for Relax {
 
     fn validate(&self, at: &str) -> Result<(), InputError> {
         let f = |n: &str| format!("{at}.{n}");
-        check(
-            &f("ubf"),
-            self.ubf,
-            self.ubf > 0.0 && self.ubf < 1.0,
-            "must be in (0, 1)",
-        )?;
+        check_ubf(&f("ubf"), self.ubf)?;
         check_steps(&f("max_steps"), self.max_steps)?;
         if let Some(s) = self.steps {
             check_steps(&f("steps"), s)?;
