@@ -3,25 +3,20 @@ no gravity, 2,000 steps at rest, then four frictionless granular walls moving
 inward at strain rate RATE until the area strain reaches EV. Prints p (from
 the pair virial over the walls' current area) and the area strain every 1000
 steps. usage: lammps_deck.py CSV OUT [RATE] [EV]"""
-import csv, math, os, sys
+import math, sys
+from lammps_input import read_packing, write_data
 
 src, out = sys.argv[1], sys.argv[2]
 rate = float(sys.argv[3]) if len(sys.argv) > 3 else 1.0
 ev = float(sys.argv[4]) if len(sys.argv) > 4 else 0.03
-rows = list(csv.DictReader(open(src)))
-xlo, xhi, ylo, yhi = map(float, open(os.path.splitext(src)[0] + ".box").read().split())
+rows, (xlo, xhi, ylo, yhi) = read_packing(src)
 W, H = xhi - xlo, yhi - ylo
 rho, relax, dt = 2650.0, 2000, 1.8249e-7
 # Walls at constant speed 0.5*rate*L: the area strain 1-(1-rate t)^2 reaches EV at
 t_end = (1 - math.sqrt(1 - ev)) / rate
 steps = relax + int(math.ceil(t_end / dt / 1000.0)) * 1000 + 1000
-pad = 1e-3  # the simulation box is a little larger than the walls
-with open(out + ".data", "w") as f:
-    f.write("grainlab deck packing\n\n%d atoms\n1 atom types\n\n" % len(rows))
-    f.write("%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n"
-            % (xlo - pad, xhi + pad, ylo - pad, yhi + pad))
-    for k, r in enumerate(rows, 1):
-        f.write("%d 1 %.17g %.17g %.17g %.17g 0\n" % (k, 2 * float(r["r"]), rho, float(r["x"]), float(r["y"])))
+# The simulation box is a little larger than the walls, which move inward.
+write_data(out + ".data", rows, (xlo, xhi, ylo, yhi), pad=1e-3)
 move = f"0.5*{rate!r}*(step>{relax})*(step-{relax})*{dt!r}"
 with open(out + ".in", "w") as f:
     f.write(f"""units si

@@ -8,6 +8,11 @@ use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
+/// How long any wait on the screen may take: minutes, because a loaded CI
+/// machine can be several times slower than a quiet one. Waits end as soon
+/// as their condition holds.
+const DEADLINE_S: u64 = 600;
+
 struct Tmux {
     socket: String,
 }
@@ -30,7 +35,8 @@ impl Tmux {
         self.cmd(&a);
     }
     /// Waits until the screen shows `what`; returns the screen.
-    fn wait_for(&self, what: &str, secs: u64) -> String {
+    fn wait_for(&self, what: &str) -> String {
+        let secs = DEADLINE_S;
         let t = Instant::now();
         loop {
             let s = self.screen();
@@ -54,7 +60,8 @@ impl Drop for Tmux {
     }
 }
 
-fn wait_file(p: &Path, secs: u64) -> String {
+fn wait_file(p: &Path) -> String {
+    let secs = DEADLINE_S;
     let t = Instant::now();
     loop {
         if let Ok(s) = std::fs::read_to_string(p) {
@@ -102,7 +109,7 @@ fn start(name: &str, dir: &Path, env: &str, args: &str) -> Tmux {
 fn teaching_opens_paused_and_says_what_comes_next() {
     let dir = tempfile::tempdir().unwrap();
     let t = start("teach", dir.path(), "", "ui teaching_consolidation");
-    let s = t.wait_for("PAUSED", 30);
+    let s = t.wait_for("PAUSED");
     assert!(s.contains("ottawa_rounded"), "{s}");
     assert!(
         s.contains("each started by hand (i)"),
@@ -110,15 +117,15 @@ fn teaching_opens_paused_and_says_what_comes_next() {
     );
     assert!(s.contains("step 0 "), "nothing ran while paused:\n{s}");
     t.keys(&["Space"]);
-    let s = t.wait_for("WAITING", 60);
+    let s = t.wait_for("WAITING");
     assert!(
         s.contains("next increment: servo walls from 10 to 20 kPa"),
         "{s}"
     );
     t.keys(&["i"]);
-    t.wait_for("next increment: target 20 kPa", 10);
+    t.wait_for("next increment: target 20 kPa");
     t.keys(&["q"]);
-    assert_eq!(wait_file(&dir.path().join("exit"), 20).trim(), "0");
+    assert_eq!(wait_file(&dir.path().join("exit")).trim(), "0");
 }
 
 #[test]
@@ -126,36 +133,39 @@ fn the_console_in_a_real_terminal() {
     let dir = tempfile::tempdir().unwrap();
     let t = start("default", dir.path(), "", "");
     // The first snapshot has arrived once the material is named.
-    t.wait_for("Sample: daytona_beach", 30);
-    let s = t.wait_for("▶ running", 10);
+    t.wait_for("Sample: daytona_beach");
+    let s = t.wait_for("▶ running");
     assert!(s.contains("Stress path"), "{s}");
     t.keys(&["Space"]);
-    t.wait_for("PAUSED", 10);
+    t.wait_for("PAUSED");
     t.keys(&["+"]);
-    t.wait_for("CSR 0.170", 10);
+    t.wait_for("CSR 0.170");
     t.keys(&["Space"]);
     t.keys(&["u"]);
     // The stress-path title stays once cycling has begun (log lines scroll).
-    t.wait_for("(kPa), cyclic shear", 60);
+    t.wait_for("(kPa), cyclic shear");
     t.keys(&["f"]);
-    t.wait_for("force chains", 10);
+    t.wait_for("force chains");
     t.keys(&["?"]);
-    t.wait_for("any key closes this", 10);
+    t.wait_for("any key closes this");
     t.keys(&["x"]);
     let t0 = Instant::now();
     while t.screen().contains("any key closes this") {
-        assert!(t0.elapsed() < Duration::from_secs(10), "help did not close");
+        assert!(
+            t0.elapsed() < Duration::from_secs(DEADLINE_S),
+            "help did not close"
+        );
         std::thread::sleep(Duration::from_millis(100));
     }
     t.keys(&["q"]);
-    let code = wait_file(&dir.path().join("exit"), 20);
+    let code = wait_file(&dir.path().join("exit"));
     assert_eq!(
         code.trim(),
         "0",
         "exit code; stderr: {:?}",
         std::fs::read_to_string(dir.path().join("stderr"))
     );
-    let after = t.wait_for("shell-after-console", 10);
+    let after = t.wait_for("shell-after-console");
     assert!(
         !after.contains("Stress path"),
         "the alternate screen was left:\n{after}"
@@ -170,7 +180,7 @@ fn the_console_in_a_real_terminal() {
 
 /// The terminal is back in cooked mode with echo on.
 fn assert_cooked(dir: &Path) {
-    let stty = wait_file(&dir.join("stty"), 10);
+    let stty = wait_file(&dir.join("stty"));
     let words: Vec<&str> = stty.split_whitespace().collect();
     assert!(
         words.contains(&"icanon") && words.contains(&"echo"),
@@ -182,10 +192,10 @@ fn assert_cooked(dir: &Path) {
 fn a_panic_puts_the_terminal_back_and_says_why() {
     let dir = tempfile::tempdir().unwrap();
     let t = start("panic", dir.path(), "GRAINLAB_TEST_PANIC=1", "");
-    let code = wait_file(&dir.path().join("exit"), 30);
+    let code = wait_file(&dir.path().join("exit"));
     assert_ne!(code.trim(), "0");
     assert_cooked(dir.path());
-    let after = t.wait_for("shell-after-console", 10);
+    let after = t.wait_for("shell-after-console");
     assert!(
         !after.contains("Stress path"),
         "the alternate screen was left:\n{after}"

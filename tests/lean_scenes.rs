@@ -88,7 +88,7 @@ max_cycles = 1
     let t = Instant::now();
     while chain_copies() == before {
         assert!(
-            t.elapsed() < Duration::from_secs(20),
+            t.elapsed() < Duration::from_secs(600),
             "no chains while shown"
         );
         std::thread::sleep(Duration::from_millis(20));

@@ -509,8 +509,11 @@ impl Run {
         if !owned {
             return bad(
                 "data.state",
-                format!("{:?}", c.data.state.as_ref().map(|_| "a state")),
-                "must be the state of the current stage",
+                "a state of another stage".into(),
+                &format!(
+                    "must be the state of the current stage ({})",
+                    stage.map_or("none: the run is finished", StageSpec::name)
+                ),
             );
         }
         if c.rig.record_every == 0 {

@@ -142,9 +142,9 @@ impl EngineSpec {
     pub fn params(&self) -> Params {
         let p = Params::default();
         let damping = match (self.damping.beta, self.damping.gamma_n) {
-            (Some(b), _) if b > 0.0 => NormalDamping::Beta(b),
-            (_, Some(g)) if g > 0.0 => NormalDamping::GammaN(g),
-            _ => NormalDamping::None,
+            (Some(b), _) => NormalDamping::Beta(b),
+            (None, Some(g)) => NormalDamping::GammaN(g),
+            (None, None) => NormalDamping::None,
         };
         let dt = match (self.dt.fixed, p.dt) {
             (Some(dt), _) => TimeStep::Fixed(dt),
@@ -204,13 +204,7 @@ impl EngineSpec {
             ));
         }
         // Every value is checked once, by the engine's own rules.
-        let mut p = self.params();
-        if let Some(b) = self.damping.beta {
-            p.damping = NormalDamping::Beta(b);
-        } else if let Some(g) = self.damping.gamma_n {
-            p.damping = NormalDamping::GammaN(g);
-        }
-        p.validate().map_err(|err| match err {
+        self.params().validate().map_err(|err| match err {
             InputError::OutOfRange {
                 field,
                 value,
