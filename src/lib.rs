@@ -42,6 +42,7 @@ pub mod protocol;
 pub mod scene;
 pub mod shapes;
 pub mod sim;
+pub mod stats;
 pub mod sweep;
 pub mod team;
 pub mod timestep;

@@ -46,3 +46,24 @@ pub fn sign0(v: Real) -> Real {
         0.0
     }
 }
+
+/// Serde for measures that may be NaN (a void ratio with no window): NaN
+/// is written as `null` (JSON has no NaN) and read back as NaN.
+pub mod nan_as_null {
+    use super::Real;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Writes NaN as `null`.
+    pub fn serialize<S: Serializer>(v: &Real, s: S) -> Result<S::Ok, S::Error> {
+        if v.is_nan() {
+            s.serialize_none()
+        } else {
+            s.serialize_f64(*v)
+        }
+    }
+
+    /// Reads `null` as NaN.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Real, D::Error> {
+        Ok(Option::<Real>::deserialize(d)?.unwrap_or(Real::NAN))
+    }
+}

@@ -28,7 +28,8 @@ pub struct SweepSpec {
     pub preparations: Vec<String>,
     /// Cyclic stress ratios.
     pub csr: Vec<Real>,
-    /// Seeds.
+    /// Seeds: a count `N` (seeds 1 to N) or a list.
+    #[serde(deserialize_with = "seeds")]
     pub seeds: Vec<u64>,
     /// Cycle limit of each test. Default 30.
     #[serde(default = "thirty")]
@@ -36,6 +37,22 @@ pub struct SweepSpec {
     /// Sample size (m). Default 5 mm.
     #[serde(default = "five_mm")]
     pub size: Real,
+}
+
+/// `seeds = N` (1 to N) or `seeds = [..]`.
+fn seeds<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<u64>, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Seeds {
+        Count(u64),
+        List(Vec<u64>),
+    }
+    match Seeds::deserialize(d).map_err(|_| {
+        serde::de::Error::custom("seeds: expected a count (seeds 1 to N) or a list of seeds")
+    })? {
+        Seeds::Count(n) => Ok((1..=n).collect()),
+        Seeds::List(v) => Ok(v),
+    }
 }
 
 fn thirty() -> Real {
@@ -316,6 +333,8 @@ pub fn write_results(outcomes: &[Outcome], into: &Path) -> std::io::Result<()> {
         );
     }
     write_atomic(&into.join("csr_n.csv"), &csv)?;
+    write_atomic(&into.join("csr_n_summary.csv"), &summary_csv(outcomes))?;
+    write_atomic(&into.join("crr.csv"), &crr_csv(outcomes))?;
     let colours = [
         "#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02",
     ];
@@ -360,4 +379,81 @@ pub fn write_results(outcomes: &[Outcome], into: &Path) -> std::io::Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// Whether an outcome liquefied (by either criterion).
+fn liquefied(o: &Outcome) -> bool {
+    o.criterion == "R_u" || o.criterion == "strain"
+}
+
+/// Whether an outcome is a finished test (liquefied or run out).
+fn finished_test(o: &Outcome) -> bool {
+    liquefied(o) || o.criterion == "none"
+}
+
+/// The (material, preparation) curves, and their CSR groups, in order.
+fn groups(outcomes: &[Outcome]) -> Vec<((String, String), Vec<&Outcome>)> {
+    let mut out: Vec<((String, String), Vec<&Outcome>)> = Vec::new();
+    for o in outcomes.iter().filter(|o| finished_test(o)) {
+        let key = (o.material.clone(), o.preparation.clone());
+        match out.iter_mut().find(|g| g.0 == key) {
+            Some(g) => g.1.push(o),
+            None => out.push((key, vec![o])),
+        }
+    }
+    out
+}
+
+/// `csr_n_summary.csv`: per (material, preparation, CSR), the runs, how
+/// many liquefied, the median and range of N over all runs (a run-out
+/// counts with the cycles it ran, a lower bound) and the mean e0.
+pub fn summary_csv(outcomes: &[Outcome]) -> String {
+    let mut s = String::from(
+        "material,preparation,csr,runs,liquefied,fraction_liquefied,N_median,N_min,N_max,e0_mean\n",
+    );
+    for ((m, p), runs) in groups(outcomes) {
+        let mut csrs: Vec<Real> = runs.iter().map(|o| o.csr).collect();
+        csrs.sort_by(Real::total_cmp);
+        csrs.dedup();
+        for csr in csrs {
+            let at: Vec<&&Outcome> = runs.iter().filter(|o| o.csr == csr).collect();
+            let n: Vec<Real> = at.iter().map(|o| o.n).collect();
+            let liq = at.iter().filter(|o| liquefied(o)).count();
+            let e0 = at.iter().map(|o| o.e0).sum::<Real>() / at.len() as Real;
+            s += &format!(
+                "{m},{p},{csr},{},{liq},{:.3},{},{},{},{:.4}\n",
+                at.len(),
+                liq as Real / at.len() as Real,
+                crate::stats::median(&n),
+                n.iter().copied().fold(Real::INFINITY, Real::min),
+                n.iter().copied().fold(Real::NEG_INFINITY, Real::max),
+                e0
+            );
+        }
+    }
+    s
+}
+
+/// `crr.csv`: per (material, preparation), the fit `CSR = a·N^(−b)` over
+/// the liquefied runs and CRR at N = 15 with its 95 % bootstrap interval
+/// (empty fields where fewer than two distinct N liquefied).
+pub fn crr_csv(outcomes: &[Outcome]) -> String {
+    let mut s = String::from("material,preparation,points,a,b,CRR15,CRR15_lo,CRR15_hi\n");
+    for (k, ((m, p), runs)) in groups(outcomes).into_iter().enumerate() {
+        let pts: Vec<(Real, Real)> = runs
+            .iter()
+            .filter(|o| liquefied(o))
+            .map(|o| (o.n.max(0.5), o.csr))
+            .collect();
+        match crate::stats::resistance(&pts, k as u64 + 1) {
+            Some(r) => {
+                s += &format!(
+                    "{m},{p},{},{:.5},{:.5},{:.5},{:.5},{:.5}\n",
+                    r.points, r.fit.a, r.fit.b, r.crr, r.lo, r.hi
+                )
+            }
+            None => s += &format!("{m},{p},{},,,,,\n", pts.len()),
+        }
+    }
+    s
 }

@@ -100,6 +100,8 @@ fn app(color: bool) -> App {
         plan: "undrained cyclic shear at CSR 0.160 until R_u >= 0.9 or |gamma| > 15 %".into(),
         e: 0.2494,
         z: 3.12,
+        e_interior: 0.2301,
+        z_mechanical: 3.4,
         p: 15e3,
         q: -3.2e3,
         r_u: 0.625,

@@ -1,6 +1,7 @@
 //! Contract: sweeps. Every job's directory is complete on its own; a rerun
 //! skips finished jobs; two shards merged give the same csr_n.csv as the
-//! unsharded sweep.
+//! unsharded sweep; `seeds = N` means seeds 1 to N; the per-CSR summary
+//! and the CRR table are written beside `csr_n.csv`.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -10,7 +11,7 @@ name = "tiny sweep"
 materials = ["circles"]
 preparations = ["compaction"]
 csr = [0.05, 0.3]
-seeds = [1, 2]
+seeds = 2
 max_cycles = 2
 size = 2.5e-3
 "#;
@@ -104,4 +105,26 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
     assert_eq!(a, b, "shard + merge equals the unsharded sweep");
     assert_eq!(a.lines().count(), 5);
     assert!(s1.join("csr_n_compaction.svg").exists());
+    let seeds: Vec<&str> = a
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(3).unwrap())
+        .collect();
+    assert_eq!(
+        seeds,
+        ["1", "1", "2", "2"],
+        "seeds = 2 is seeds 1 and 2: {a}"
+    );
+    let summary = std::fs::read_to_string(whole.join("csr_n_summary.csv")).unwrap();
+    let rows: Vec<&str> = summary.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "one row per CSR: {summary}");
+    for r in &rows {
+        assert_eq!(r.split(',').nth(3), Some("2"), "two runs at each CSR: {r}");
+    }
+    let crr = std::fs::read_to_string(whole.join("crr.csv")).unwrap();
+    assert!(
+        crr.starts_with("material,preparation,points,a,b,CRR15"),
+        "{crr}"
+    );
+    assert_eq!(crr.lines().count(), 2, "one curve: {crr}");
 }

@@ -174,10 +174,13 @@ pub fn summary(
         "disks": sim.disks().len(),
         "p0": run.p0(),
         "e": crate::measure::void_ratio(sim),
+        "e_interior": run.interior_void_ratio(),
         "z": crate::measure::coordination(sim).z,
+        "fabric": crate::measure::fabric(sim),
         "wall_stresses": WallSide::ALL.iter().zip(stresses).map(|(w, s)| (w.name(), s)).collect::<std::collections::BTreeMap<_, _>>(),
         "stages": run.results(),
         "liquefaction": run.liquefaction(),
+        "undrained": run.undrained(),
         "events": run.events().iter().filter(|e| e.in_summary()).map(|e| e.to_string()).collect::<Vec<_>>(),
     })
 }

@@ -125,6 +125,10 @@ pub struct Status {
     pub e: Real,
     /// Coordination number.
     pub z: Real,
+    /// Void ratio in the interior window.
+    pub e_interior: Real,
+    /// Coordination number with rattlers removed.
+    pub z_mechanical: Real,
     /// Mean effective stress (Pa).
     pub p: Real,
     /// Deviator stress (Pa).

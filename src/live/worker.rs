@@ -561,6 +561,8 @@ impl Worker {
             plan: run.plan(),
             e: measure::void_ratio(sim).unwrap_or(Real::NAN),
             z: measure::coordination(sim).z,
+            e_interior: row.e_interior,
+            z_mechanical: row.z_mechanical,
             p: row.p,
             q: row.q,
             r_u: row.r_u,

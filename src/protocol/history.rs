@@ -8,6 +8,18 @@ use crate::measure;
 use crate::sim::Simulation;
 use serde::{Deserialize, Serialize};
 
+/// What a row is measured against: the reference boxes, the consolidation
+/// stress (0: none yet) and the interior window's inset from the walls (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// Boxes strains are measured from.
+    pub reference: Reference,
+    /// Reference mean stress for `u` (Pa); 0 before consolidation.
+    pub p0: Real,
+    /// Inset of the interior window from every wall (m).
+    pub interior_inset: Real,
+}
+
 /// The boxes `(width, height)` strains are measured from.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Reference {
@@ -48,6 +60,7 @@ pub struct HistoryRow {
     /// `u/p0'`.
     pub r_u: Real,
     /// Void ratio.
+    #[serde(with = "crate::math::nan_as_null")]
     pub e: Real,
     /// Coordination number.
     pub z: Real,
@@ -74,23 +87,35 @@ pub struct HistoryRow {
     /// Mean stress of the grain–grain contacts alone (Pa): the pair virial.
     #[serde(default)]
     pub p_contacts: Real,
+    /// Void ratio in the interior window (NaN without one).
+    #[serde(default = "nan", with = "crate::math::nan_as_null")]
+    pub e_interior: Real,
+    /// Coordination number with rattlers removed.
+    #[serde(default)]
+    pub z_mechanical: Real,
+    /// Fraction of contact points sliding.
+    #[serde(default)]
+    pub sliding_fraction: Real,
 }
 
 /// The CSV header, SPEC §7 order.
-pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt,CSR,eps_v,eps_x_total,eps_y_total,eps_v_total,p_contacts";
+pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt,CSR,eps_v,eps_x_total,eps_y_total,eps_v_total,p_contacts,e_interior,Z_mechanical,sliding_fraction";
 
 impl HistoryRow {
-    /// Measures a row. `reference` holds the boxes strains are measured
-    /// from; `p0` the reference mean stress for `u` (0: none).
+    /// Measures a row against `frame`.
     pub fn measure(
         sim: &Simulation,
         step: u64,
         time: Real,
         stage: &str,
         cycle: Real,
-        reference: Reference,
-        p0: Real,
+        frame: Frame,
     ) -> HistoryRow {
+        let Frame {
+            reference,
+            p0,
+            interior_inset,
+        } = frame;
         let strains = |(w0, h0): (Real, Real), w: Real, h: Real| {
             (1.0 - w / w0, 1.0 - h / h0, 1.0 - (w * h) / (w0 * h0))
         };
@@ -105,6 +130,7 @@ impl HistoryRow {
         };
         let (p, q) = (0.5 * (sx + sy), 0.5 * (sy - sx));
         let u = if p0 > 0.0 { p0 - p } else { 0.0 };
+        let fabric = measure::fabric(sim);
         HistoryRow {
             step,
             time,
@@ -130,13 +156,16 @@ impl HistoryRow {
             eps_y_total: total.1,
             eps_v_total: total.2,
             p_contacts: measure::pair_pressure(sim).unwrap_or(0.0),
+            e_interior: measure::interior::void_ratio(sim, interior_inset).unwrap_or(Real::NAN),
+            z_mechanical: fabric.z_mechanical,
+            sliding_fraction: fabric.sliding_fraction,
         }
     }
 
     /// The row as CSV.
     pub fn csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.step,
             self.time,
             self.stage,
@@ -160,7 +189,14 @@ impl HistoryRow {
             self.eps_x_total,
             self.eps_y_total,
             self.eps_v_total,
-            self.p_contacts
+            self.p_contacts,
+            self.e_interior,
+            self.z_mechanical,
+            self.sliding_fraction
         )
     }
+}
+
+fn nan() -> Real {
+    Real::NAN
 }

@@ -4,7 +4,7 @@
 //! change). A stage drives the rig; the run owns it and the stage list.
 
 use super::events::RunEvent;
-use super::history::{HistoryRow, Reference};
+use super::history::{Frame, HistoryRow, Reference};
 use super::run::{Liquefaction, RunError};
 use crate::control::servo_all;
 use crate::math::{Real, Vec2};
@@ -69,6 +69,20 @@ pub(crate) struct RigData {
     pub stage_steps: u64,
     /// Bumped whenever the grains' shapes or number change.
     pub generation: u64,
+    /// What undrained monotonic shear found, once it has.
+    #[serde(default)]
+    pub undrained: Option<super::stages::undrained::UndrainedResult>,
+    /// Inset of the interior measurement window from every wall, in D50 of
+    /// the grains.
+    #[serde(default = "default_inset")]
+    pub interior_inset: Real,
+}
+
+/// The interior window's default inset: 2 D50 from every wall.
+pub const INTERIOR_INSET_D50: Real = 2.0;
+
+fn default_inset() -> Real {
+    INTERIOR_INSET_D50
 }
 
 impl Rig {
@@ -104,6 +118,8 @@ impl Rig {
                 stage_index: 0,
                 stage_steps: 0,
                 generation: 0,
+                interior_inset: INTERIOR_INSET_D50,
+                undrained: None,
             },
         }
     }
@@ -126,8 +142,11 @@ impl Rig {
             self.total_time(),
             stage,
             self.d.loading.cycles(),
-            self.d.reference,
-            self.d.p0,
+            Frame {
+                reference: self.d.reference,
+                p0: self.d.p0,
+                interior_inset: self.interior_inset(),
+            },
         );
         row.csr = self.d.loading.csr;
         row
@@ -208,6 +227,16 @@ impl Rig {
             s,
             measure::unbalanced_force_ratio(&self.sim)
         )
+    }
+
+    /// Inset of the interior window from every wall now (m).
+    pub fn interior_inset(&self) -> Real {
+        self.d.interior_inset * measure::d50(&self.sim)
+    }
+
+    /// Void ratio in the interior window now (NaN without one).
+    pub fn interior_void_ratio(&self) -> Real {
+        measure::interior::void_ratio(&self.sim, self.interior_inset()).unwrap_or(Real::NAN)
     }
 
     /// Void ratio now (NaN without walls).

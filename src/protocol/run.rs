@@ -54,10 +54,17 @@ pub struct StageResult {
     pub steps: u64,
     /// Wall-clock seconds.
     pub wall_s: f64,
-    /// Void ratio at its end.
+    /// Void ratio at its end, over the box.
+    #[serde(with = "crate::math::nan_as_null")]
     pub e: Real,
+    /// Void ratio at its end in the interior window.
+    #[serde(default = "nan", with = "crate::math::nan_as_null")]
+    pub e_interior: Real,
     /// Coordination number at its end.
     pub z: Real,
+    /// Coordination number with rattlers removed at its end.
+    #[serde(default)]
+    pub z_mechanical: Real,
     /// Mean stress at its end (Pa).
     pub p: Real,
     /// Unload/reload cycles (compaction).
@@ -153,6 +160,12 @@ impl Run {
         })
     }
 
+    /// What undrained monotonic shear found (peak, phase transformation),
+    /// once it has.
+    pub fn undrained(&self) -> Option<&super::stages::undrained::UndrainedResult> {
+        self.rig.d.undrained.as_ref()
+    }
+
     /// How the cyclic test ended, once it has.
     pub fn liquefaction(&self) -> Option<&Liquefaction> {
         self.rig.d.liquefaction.as_ref()
@@ -208,6 +221,17 @@ impl Run {
     /// conversion, cropping): the console then fetches the shapes again.
     pub fn generation(&self) -> u64 {
         self.rig.d.generation
+    }
+
+    /// Sets the interior window's inset from every wall, in D50 of the
+    /// grains (default [`super::rig::INTERIOR_INSET_D50`]).
+    pub fn set_interior_inset(&mut self, d50s: Real) {
+        self.rig.d.interior_inset = d50s;
+    }
+
+    /// Void ratio in the interior window now (NaN without one).
+    pub fn interior_void_ratio(&self) -> Real {
+        self.rig.interior_void_ratio()
     }
 
     /// Changes the simulation's time-step rule from now on.
@@ -450,7 +474,9 @@ impl Run {
             steps: self.rig.d.stage_steps,
             wall_s: self.d.clock.wall_s,
             e: self.rig.void_ratio(),
+            e_interior: self.rig.interior_void_ratio(),
             z: measure::coordination(&self.rig.sim).z,
+            z_mechanical: measure::fabric(&self.rig.sim).z_mechanical,
             p: s.iter().sum::<Real>() / 4.0,
             cycles,
             grains: self.rig.sim.grains().len(),
@@ -528,4 +554,8 @@ impl Run {
             d: c.data,
         })
     }
+}
+
+fn nan() -> Real {
+    Real::NAN
 }

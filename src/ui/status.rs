@@ -60,10 +60,11 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     ));
     let mut l2 = Vec::new();
     l2.extend(kv("e", format!("{:.4}", st.e)));
+    // The interior window's e beside the box's; R_u is on its gauge.
+    l2.extend(kv("e_in", format!("{:.4}", st.e_interior)));
     l2.extend(kv("Z", format!("{:.2}", st.z)));
     l2.extend(kv("p'", format!("{:.1} kPa", st.p / 1e3)));
     l2.extend(kv("q", format!("{:.1} kPa", st.q / 1e3)));
-    l2.extend(kv("R_u", format!("{:.3}", st.r_u)));
     let mut l3 = Vec::new();
     l3.extend(kv("N", format!("{:.1}", st.cycle)));
     l3.push(Span::styled("CSR ", theme.dim()));
@@ -78,6 +79,13 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     l4.extend(kv("steps/s", rate(st.steps_per_s)));
     l4.extend(kv("t", time(st.time)));
     l4.extend(kv("step", st.steps.to_string()));
+    // No trailing gap after a line's last value, so that a full line does
+    // not wrap onto an empty one.
+    for l in [&mut l1, &mut l2, &mut l3, &mut l4] {
+        if let Some(last) = l.last_mut() {
+            last.content = last.content.trim_end().to_string().into();
+        }
+    }
     let lines = vec![
         Line::from(l1),
         Line::from(l2),

@@ -226,6 +226,13 @@ impl Preset {
         };
         pos("sample.width", s.width, "m")?;
         pos("sample.height", s.height, "m")?;
+        if !(s.interior_inset.is_finite() && (0.0..=20.0).contains(&s.interior_inset)) {
+            return Err(InputError::range(
+                "sample.interior_inset",
+                s.interior_inset,
+                "must be in [0, 20] (D50 from every wall)",
+            ));
+        }
         s.psd().validate()?;
         if s.width < 4.0 * s.d_max || s.height < 4.0 * s.d_max {
             return Err(InputError::range(
@@ -380,7 +387,7 @@ impl Preset {
             }
         };
         stages.extend(self.stages.iter().cloned());
-        Run::new(
+        let mut run = Run::new(
             scene,
             stages,
             material,
@@ -388,6 +395,8 @@ impl Preset {
             self.seed,
             self.output.record_every,
             consolidation.is_some_and(|c| c.by_hand),
-        )
+        )?;
+        run.set_interior_inset(self.sample.interior_inset);
+        Ok(run)
     }
 }

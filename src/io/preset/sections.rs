@@ -32,6 +32,9 @@ pub struct SampleSpec {
     pub d_max: Real,
     /// Grain orientation: `random`, or `{ fixed = radians }`.
     pub orientation: Orientation,
+    /// Inset of the interior window where `e_interior` is measured, from
+    /// every wall, in D50 of the grains, ≥ 0. Default 2.
+    pub interior_inset: Real,
 }
 
 impl Default for SampleSpec {
@@ -46,6 +49,7 @@ impl Default for SampleSpec {
             d_min: p.d_min,
             d_max: p.d_max,
             orientation: Orientation::Random,
+            interior_inset: crate::protocol::rig::INTERIOR_INSET_D50,
         }
     }
 }

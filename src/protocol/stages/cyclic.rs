@@ -118,14 +118,7 @@ impl Stage for Cyclic {
         st.area0 = w.area();
         st.direction = 1.0;
         rig.d.loading.csr = rig.d.loading.pending_csr.take().unwrap_or(self.csr);
-        let d: Vec<Real> = rig
-            .sim
-            .grains()
-            .area
-            .iter()
-            .map(|a| 2.0 * (a / std::f64::consts::PI).sqrt())
-            .collect();
-        st.d50 = crate::prep::psd::area_quantile(&d, 0.5);
+        st.d50 = measure::d50(&rig.sim);
         st.e0 = rig.void_ratio();
         Ok(())
     }

@@ -14,6 +14,7 @@ pub mod grow;
 pub mod pluviate;
 pub mod relax;
 pub mod strain;
+pub mod undrained;
 
 use super::rig::{stage_err, Rig};
 use super::run::RunError;
@@ -211,4 +212,6 @@ stages! {
     Strain(strain::Strain),
     /// Undrained cyclic pure shear.
     Cyclic(cyclic::Cyclic),
+    /// Undrained monotonic pure shear, in compression or extension.
+    Undrained(undrained::Undrained),
 }

@@ -1,11 +1,17 @@
 //! Measurements of a sample: wall stresses, the Love–Weber average stress
-//! tensor, void ratio, coordination number, unbalanced-force ratio and
-//! energies. All are compression-positive and computed from the state of
+//! tensor, void ratio (over the box, and in an interior window:
+//! [`interior`]), coordination number (and with rattlers removed, and the
+//! sliding contacts: [`fabric`]), unbalanced-force ratio and energies. All are compression-positive and computed from the state of
 //! the last step; none is needed by the step itself.
 
 use crate::math::{Mat2, Real};
 use crate::model::WallSide;
 use crate::sim::Simulation;
+
+pub mod fabric;
+pub mod interior;
+
+pub use fabric::{fabric, Fabric};
 
 /// Stresses on the four walls `[left, right, bottom, top]` (Pa), if any.
 pub fn wall_stresses(sim: &Simulation) -> Option<[Real; 4]> {
@@ -61,6 +67,17 @@ pub fn stress_tensor(sim: &Simulation, area: Option<Real>) -> Option<Mat2> {
 /// a stress tensor (SPEC §6 sign convention).
 pub fn p_q(s: &Mat2) -> (Real, Real) {
     (0.5 * (s[(0, 0)] + s[(1, 1)]), 0.5 * (s[(1, 1)] - s[(0, 0)]))
+}
+
+/// The area-weighted median of the grains' equivalent diameters (m).
+pub fn d50(sim: &Simulation) -> Real {
+    let d: Vec<Real> = sim
+        .grains()
+        .area
+        .iter()
+        .map(|a| 2.0 * (a / std::f64::consts::PI).sqrt())
+        .collect();
+    crate::prep::psd::area_quantile(&d, 0.5)
 }
 
 /// Void ratio `(A_box − A_solid)/A_solid` with the grains' true areas.

@@ -1,0 +1,105 @@
+//! Contract: the sample measures of SPEC §2 beyond the box void ratio.
+//! * The interior void ratio of a square lattice of touching disks is
+//!   `4/π − 1 = 0.2732`, exactly when the window's edges run between
+//!   disks, within the grid's error when they cut disks through their
+//!   centres; the box's void ratio of the same lattice is the same.
+//! * Rattlers (fewer than two contacts) are removed repeatedly: a grain
+//!   held only by a rattler rattles too, and `Z_m` counts the rest.
+//! * The sliding fraction is 1 for a contact dragged past its Coulomb
+//!   limit and 0 at rest.
+//!
+//! (The union area of a two-disk clump against the lens formula is
+//! `tests/clump_mass.rs`.)
+
+mod common;
+
+use grainlab::measure::{self, interior};
+use grainlab::model::Walls;
+use grainlab::{GrainSpec, Params, Scene, Simulation, Vec2};
+
+fn quiet() -> Params {
+    Params {
+        local_damping: 0.0,
+        ..Params::default()
+    }
+}
+
+#[test]
+fn interior_void_ratio_of_a_square_lattice() {
+    let r = 1e-4;
+    let sim = Simulation::new(common::square_lattice(10, r, 0.0, quiet())).unwrap();
+    let exact = 4.0 / std::f64::consts::PI - 1.0;
+    let box_e = measure::void_ratio(&sim).unwrap();
+    assert!((box_e - exact).abs() < 1e-12, "box e {box_e}");
+    // Window edges between disks (two cells in from every wall): exact.
+    let e = interior::void_ratio(&sim, 4.0 * r).unwrap();
+    assert!((e - exact).abs() < 1e-12, "aligned window: e {e}");
+    // Window edges through disk centres: half disks, by the grid.
+    let e = interior::void_ratio(&sim, 3.0 * r).unwrap();
+    println!("window through centres: e = {e:.5} (exact {exact:.5})");
+    assert!((e - exact).abs() < 2e-3, "cut window: e {e}");
+    // An inset that leaves no window has no void ratio.
+    assert!(interior::void_ratio(&sim, 11.0 * r).is_none());
+}
+
+#[test]
+fn rattlers_are_removed_repeatedly() {
+    let r = 1e-4;
+    let pitch = 1.98e-4;
+    // A chain of five disks between the side walls, each pressing on the
+    // next and the outer ones on the walls: every grain has two contacts.
+    let mut grains: Vec<GrainSpec> = (0..5)
+        .map(|k| GrainSpec::disk(Vec2::new(0.99e-4 + k as f64 * pitch, 5e-4), r))
+        .collect();
+    let side = 2.0 * 0.99e-4 + 4.0 * pitch;
+    // F sits on the middle disk only; G sits on F only.
+    grains.push(GrainSpec::disk(Vec2::new(grains[2].pos.x, 5e-4 + pitch), r));
+    grains.push(GrainSpec::disk(
+        Vec2::new(grains[2].pos.x, 5e-4 + 2.0 * pitch),
+        r,
+    ));
+    let scene = Scene {
+        params: quiet(),
+        grains,
+        walls: Some(Walls::new([0.0, side, 0.0, 2e-3]).unwrap()),
+    };
+    let mut sim = Simulation::new(scene).unwrap();
+    sim.run(1).unwrap();
+    let c = measure::coordination(&sim);
+    assert_eq!(
+        c.grain_contacts, 6,
+        "four chain links, F on the chain, G on F"
+    );
+    let f = measure::fabric(&sim);
+    assert_eq!(f.rattlers, 2, "G rattles, and then F: {f:?}");
+    assert!((f.z_mechanical - 2.0 * 4.0 / 5.0).abs() < 1e-12, "{f:?}");
+    assert!((c.z - 2.0 * 6.0 / 7.0).abs() < 1e-12);
+}
+
+#[test]
+fn sliding_fraction_counts_contacts_at_the_coulomb_limit() {
+    let r = 1e-4;
+    let params = Params { mu: 0.1, ..quiet() };
+    let pair = |vel: Vec2| {
+        let mut a = GrainSpec::disk(Vec2::new(0.0, 0.0), r);
+        let mut b = GrainSpec::disk(Vec2::new(1.99e-4, 0.0), r);
+        // Kinematic grains keep their speeds: b is dragged along a.
+        a.kinematic = true;
+        b.kinematic = true;
+        b.vel = vel;
+        Scene {
+            params,
+            grains: vec![a, b],
+            walls: None,
+        }
+    };
+    let mut sim = Simulation::new(pair(Vec2::zeros())).unwrap();
+    sim.run(10).unwrap();
+    assert_eq!(measure::fabric(&sim).sliding_fraction, 0.0, "at rest");
+    // Dragged tangentially: k_s·u_t passes μ·k_n·δ = 0.1·1e8·1e-6 after
+    // u_t = 2e-7 m, a few hundred steps at 1e-3 m/s.
+    let mut sim = Simulation::new(pair(Vec2::new(0.0, 1e-3))).unwrap();
+    sim.run(5000).unwrap();
+    let f = measure::fabric(&sim);
+    assert_eq!(f.sliding_fraction, 1.0, "dragged past the limit: {f:?}");
+}
