@@ -96,6 +96,15 @@ pub enum RunEvent {
         /// Void ratio there.
         e: Real,
     },
+    /// Friction-controlled compaction: the sample's friction is back.
+    FrictionRestored {
+        /// Step.
+        step: u64,
+        /// The friction coefficient restored.
+        mu: Real,
+        /// Void ratio (on the compaction's measure) when it was restored.
+        e: Real,
+    },
     /// Cyclic shear reversed at a peak.
     Reversal {
         /// Step.
@@ -189,6 +198,10 @@ impl fmt::Display for RunEvent {
             } => write!(
                 f,
                 "step {step}: at {stress:.0} Pa after {cycles} unload/reload cycles, e = {e:.4}"
+            ),
+            RunEvent::FrictionRestored { step, mu, e } => write!(
+                f,
+                "step {step}: friction restored to mu = {mu} at e = {e:.4}; re-equilibrating"
             ),
             RunEvent::Reversal {
                 step,

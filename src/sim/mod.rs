@@ -362,6 +362,14 @@ impl Simulation {
         }
     }
 
+    /// Changes the friction coefficient of every contact from the next
+    /// step (friction-controlled compaction); shear springs above the new
+    /// Coulomb limit slip back to it.
+    pub fn set_friction(&mut self, mu: Real) {
+        debug_assert!(mu.is_finite() && mu >= 0.0);
+        self.params.mu = mu;
+    }
+
     /// Switches gravity (between steps).
     pub fn set_gravity(&mut self, g: Vec2) {
         self.params.gravity = g;

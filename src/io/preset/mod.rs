@@ -256,6 +256,21 @@ impl Preset {
         for st in self.preparation_stages(consolidation.as_ref())? {
             st.validate("preparation")?;
         }
+        if let PreparationSpec::Compaction {
+            mu_prep: Some(m), ..
+        } = self.preparation
+        {
+            if m >= self.engine.mu {
+                return Err(InputError::range(
+                    "preparation.mu_prep",
+                    m,
+                    &format!(
+                        "must be below engine.mu = {} (it is restored afterwards)",
+                        self.engine.mu
+                    ),
+                ));
+            }
+        }
         for (k, st) in self.stages.iter().enumerate() {
             st.validate(&format!("stage[{k}]"))?;
         }
@@ -293,17 +308,23 @@ impl Preset {
 
     /// The compaction stage of a compaction preparation.
     fn compact(&self, c: &ConsolidationSpec) -> Compact {
-        let (target_e, unload, max_cycles) = match self.preparation {
+        let d = Compact::default();
+        let (target_e, unload, max_cycles, mu_prep, measure) = match self.preparation {
             PreparationSpec::Compaction {
                 target_void_ratio,
                 unload,
                 max_cycles,
+                mu_prep,
+                target_measure,
                 ..
-            } => (target_void_ratio, unload, max_cycles),
-            _ => {
-                let d = Compact::default();
-                (d.target_e, d.unload, d.max_cycles)
-            }
+            } => (
+                target_void_ratio,
+                unload,
+                max_cycles,
+                mu_prep,
+                target_measure,
+            ),
+            _ => (d.target_e, d.unload, d.max_cycles, d.mu_prep, d.measure),
         };
         Compact {
             p0: c.p0,
@@ -313,7 +334,9 @@ impl Preset {
             tolerance: c.tolerance,
             ubf: c.ubf,
             max_speed: c.max_speed,
-            ..Compact::default()
+            mu_prep,
+            measure,
+            ..d
         }
     }
 

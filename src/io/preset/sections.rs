@@ -8,7 +8,8 @@ use crate::math::Real;
 use crate::params::{DtMode, MassModel, NormalDamping, Params, TimeStep};
 use crate::prep::build::Orientation;
 use crate::prep::psd::SizeDistribution;
-use crate::protocol::stages::{compact::Compact, consolidate::Consolidate, pluviate::Pluviate};
+use crate::protocol::stages::compact::{Compact, Measure};
+use crate::protocol::stages::{consolidate::Consolidate, pluviate::Pluviate};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -252,6 +253,15 @@ pub enum PreparationSpec {
         /// Most unload/reload cycles. Default 10.
         #[serde(default = "max_cycles")]
         max_cycles: u32,
+        /// Friction-controlled compaction: the friction coefficient while
+        /// compacting, restored afterwards (a documented deviation; absent:
+        /// the paper's compaction).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        mu_prep: Option<Real>,
+        /// The measure `target_void_ratio` is stated on: `box` (default) or
+        /// `interior`.
+        #[serde(default)]
+        target_measure: Measure,
     },
     /// Start from a packing file (SPEC §8), e.g. from LAMMPS or YADE. With
     /// `[consolidation]` it is relaxed and consolidated first; without, it
@@ -297,6 +307,8 @@ impl PreparationSpec {
                 target_void_ratio: target_void_ratio(),
                 unload: unload(),
                 max_cycles: max_cycles(),
+                mu_prep: None,
+                target_measure: Measure::Box,
             }),
             _ => None,
         }

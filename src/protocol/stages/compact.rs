@@ -1,6 +1,12 @@
 //! Static compaction (SPEC §5): servo to `p0`; while the void ratio is
 //! above `target_e`, unload to `unload` and reload, at most `max_cycles`
 //! times. The void ratio reached is reported as it is, above or below.
+//!
+//! Friction-controlled compaction (`mu_prep`, a documented deviation from
+//! the paper, the standard DEM remedy when cycles alone cannot densify):
+//! the same, with the friction coefficient lowered to `mu_prep`; then the
+//! friction is restored and the sample re-equilibrated at `p0`.
+//! `measure` says on which void ratio the target is stated.
 
 use super::consolidate::servo_checks;
 use super::{check, check_stress, Stage};
@@ -31,6 +37,23 @@ pub struct Compact {
     pub max_speed: Real,
     /// Give up after this many steps. Default 20 000 000.
     pub max_steps: u64,
+    /// Friction coefficient while compacting, [0, μ); none (default): the
+    /// paper's compaction at the sample's friction.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mu_prep: Option<Real>,
+    /// The void ratio `target_e` is stated on: `box` (default) or `interior`.
+    pub measure: Measure,
+}
+
+/// Which void ratio a target is stated on.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Measure {
+    /// Over the whole box.
+    #[default]
+    Box,
+    /// In the interior window.
+    Interior,
 }
 
 impl Default for Compact {
@@ -45,6 +68,8 @@ impl Default for Compact {
             ubf: c.ubf,
             max_speed: c.max_speed,
             max_steps: c.max_steps,
+            mu_prep: None,
+            measure: Measure::Box,
         }
     }
 }
@@ -58,6 +83,10 @@ pub struct CompactState {
     pub unloading: bool,
     /// Unload/reload cycles done.
     pub cycles: u32,
+    /// Friction-controlled: the sample's own friction, restored at the end.
+    pub mu: Real,
+    /// Friction-controlled: restored, re-equilibrating at p0.
+    pub restored: bool,
 }
 
 impl Stage for Compact {
@@ -79,11 +108,23 @@ impl Stage for Compact {
             self.unload > 0.0 && self.unload < self.p0,
             "must be in (0, p0) (Pa)",
         )?;
+        if let Some(m) = self.mu_prep {
+            check(
+                &f("mu_prep"),
+                m,
+                m >= 0.0 && m < 10.0,
+                "must be in [0, 10) (friction while compacting)",
+            )?;
+        }
         servo_checks(at, self.tolerance, self.ubf, self.max_speed, self.max_steps)
     }
 
     fn enter(&self, st: &mut CompactState, rig: &mut Rig) -> Result<(), RunError> {
         st.target = self.p0;
+        st.mu = rig.sim.params().mu;
+        if let Some(m) = self.mu_prep {
+            rig.sim.set_friction(m);
+        }
         rig.set_servo(self.p0, self.max_speed);
         Ok(())
     }
@@ -94,8 +135,14 @@ impl Stage for Compact {
                 st.unloading = false;
                 st.target = self.p0;
                 rig.set_servo(self.p0, self.max_speed);
+            } else if st.restored {
+                rig.d.p0 = self.p0;
+                return Ok(true);
             } else {
-                let e = rig.void_ratio();
+                let e = match self.measure {
+                    Measure::Box => rig.void_ratio(),
+                    Measure::Interior => rig.interior_void_ratio(),
+                };
                 rig.event(RunEvent::CompactionCycle {
                     step: rig.total_steps(),
                     stress: self.p0,
@@ -104,13 +151,24 @@ impl Stage for Compact {
                 });
                 rig.record(Self::NAME);
                 if e <= self.target_e || st.cycles >= self.max_cycles {
-                    rig.d.p0 = self.p0;
-                    return Ok(true);
+                    if self.mu_prep.is_none() {
+                        rig.d.p0 = self.p0;
+                        return Ok(true);
+                    }
+                    // Friction back, then equilibrium again at p0.
+                    st.restored = true;
+                    rig.sim.set_friction(st.mu);
+                    rig.event(RunEvent::FrictionRestored {
+                        step: rig.total_steps(),
+                        mu: st.mu,
+                        e,
+                    });
+                } else {
+                    st.cycles += 1;
+                    st.unloading = true;
+                    st.target = self.unload;
+                    rig.set_servo(self.unload, self.max_speed);
                 }
-                st.cycles += 1;
-                st.unloading = true;
-                st.target = self.unload;
-                rig.set_servo(self.unload, self.max_speed);
             }
         }
         if rig.d.stage_steps >= self.max_steps {
@@ -123,10 +181,22 @@ impl Stage for Compact {
     }
 
     fn describe(&self, st: Option<&CompactState>, _rig: &Rig) -> String {
+        let how = match self.mu_prep {
+            Some(m) if st.is_some_and(|s| s.restored) => {
+                format!("friction restored after compaction at mu = {m}, re-equilibrating; ")
+            }
+            Some(m) => format!("friction-controlled (mu = {m}) "),
+            None => String::new(),
+        };
         format!(
-            "static compaction at {:.0} kPa, unload/reload towards e = {} ({} of {} cycles)",
+            "{how}static compaction at {:.0} kPa, unload/reload towards e = {}{} ({} of {} cycles)",
             self.p0 / 1e3,
             self.target_e,
+            if self.measure == Measure::Interior {
+                " (interior)"
+            } else {
+                ""
+            },
             st.map_or(0, |s| s.cycles),
             self.max_cycles
         )
