@@ -112,7 +112,7 @@ impl Stage for Compact {
             check(
                 &f("mu_prep"),
                 m,
-                m >= 0.0 && m < 10.0,
+                (0.0..10.0).contains(&m),
                 "must be in [0, 10) (friction while compacting)",
             )?;
         }
