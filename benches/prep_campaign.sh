@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The preparation study of issue 4: for each of the six materials, dry
-# pluviation + consolidation to 40 kPa with 3 seeds, and static compaction
-# (seed 1), two runs at a time; prints a markdown table of void ratio,
-# coordination and wall time per stage.
+# The preparation study: for each of the six materials, dry pluviation +
+# consolidation to 40 kPa and static compaction, each with every seed, two
+# runs at a time; prints a markdown table of the void ratio over the box and
+# in the interior window (mean ± sd over seeds), Z, Z without rattlers, the
+# rattlers, the sliding fraction and the compaction cycles.
 # usage: benches/prep_campaign.sh [OUT_DIR] [SEEDS]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -11,35 +12,42 @@ out=${1:-/tmp/grainlab-prep}; seeds=${2:-"1 2 3"}
 bin=$here/target/release/grainlab
 mkdir -p "$out/presets"
 jobs=()
+t0=$(date +%s)
 for m in glass_beads ottawa_rounded michigan_dune syncrude_tailings daytona_beach ottawa_angular; do
-  for s in $seeds; do
-    sed -e "s/^material = .*/material = \"$m\"/" -e "s/^seed = .*/seed = $s/" -e "s/^name = .*/name = \"$m pluviation seed $s\"/" \
-      "$here/presets/ottawa_rounded_pluviation.toml" > "$out/presets/${m}_pluv_$s.toml"
-    jobs+=("${m}_pluv_$s")
+  for prep in pluviation compaction; do
+    for s in $seeds; do
+      sed -e "s/^material = .*/material = \"$m\"/" -e "s/^seed = .*/seed = $s/" -e "s/^name = .*/name = \"$m $prep seed $s\"/" \
+        "$here/presets/ottawa_rounded_$prep.toml" > "$out/presets/${m}_${prep}_$s.toml"
+      jobs+=("${m}_${prep}_$s")
+    done
   done
-  sed -e "s/^material = .*/material = \"$m\"/" -e "s/^name = .*/name = \"$m compaction\"/" \
-    "$here/presets/ottawa_rounded_compaction.toml" > "$out/presets/${m}_comp_1.toml"
-  jobs+=("${m}_comp_1")
 done
 printf '%s\n' "${jobs[@]}" | xargs -P 2 -I{} sh -c "'$bin' run '$out/presets/{}.toml' --out '$out/{}' --quiet --library '$here/shape_library' || echo 'FAILED {}'"
-python3 - "$out" <<'PY'
-import json, os, sys, statistics
-out = sys.argv[1]
+echo "$(( $(date +%s) - t0 )) s for ${#jobs[@]} runs, two at a time"
+python3 - "$out" "$seeds" <<'PY'
+import json, os, sys, statistics as st
+out, seeds = sys.argv[1], sys.argv[2].split()
 mats = ["glass_beads", "ottawa_rounded", "michigan_dune", "syncrude_tailings", "daytona_beach", "ottawa_angular"]
-print("| material | pluviated + consolidated e (seeds) | mean e | Z | grains | wall s: pluviate / consolidate | compaction e at 40 kPa | cycles |")
-print("|---|---|---|---|---|---|---|---|")
+ms = lambda v: f"{st.mean(v):.4f} ± {st.stdev(v):.4f}" if len(v) > 1 else f"{v[0]:.4f}"
+print(f"{len(seeds)} seeds each ({', '.join(seeds)}); e at 40 kPa")
+print("| material | preparation | e box | e interior | Z | Z_m | rattlers | sliding | grains | cycles |")
+print("|---|---|---|---|---|---|---|---|---|---|")
 for m in mats:
-    es, zs, gs, wp, wc = [], [], [], [], []
-    for d in sorted(os.listdir(out)):
-        if d.startswith(m + "_pluv_") and os.path.exists(f"{out}/{d}/summary.json"):
-            s = json.load(open(f"{out}/{d}/summary.json"))
-            if s["status"] != "finished":
-                continue
-            es.append(s["e"]); zs.append(s["z"]); gs.append(s["grains"])
-            wp.append(s["stages"][0]["wall_s"]); wc.append(s["stages"][1]["wall_s"])
-    c = json.load(open(f"{out}/{m}_comp_1/summary.json")) if os.path.exists(f"{out}/{m}_comp_1/summary.json") else None
-    ce = f"{c['e']:.4f}" if c and c["status"] == "finished" else "failed"
-    cc = c["stages"][-1]["cycles"] if c and c["status"] == "finished" else "-"
-    if es:
-        print(f"| {m} | {', '.join(f'{e:.4f}' for e in es)} | {statistics.mean(es):.4f} | {statistics.mean(zs):.2f} | {statistics.mean(gs):.0f} | {statistics.mean(wp):.1f} / {statistics.mean(wc):.1f} | {ce} | {cc} |")
+    for prep in ["pluviation", "compaction"]:
+        rows = []
+        for s in seeds:
+            f = f"{out}/{m}_{prep}_{s}/summary.json"
+            if os.path.exists(f):
+                j = json.load(open(f))
+                if j["status"] == "finished":
+                    rows.append(j)
+        if not rows:
+            print(f"| {m} | {prep} | failed | | | | | | | |")
+            continue
+        g = lambda k: [r[k] for r in rows]
+        fb = lambda k: [r["fabric"][k] for r in rows]
+        cyc = [r["stages"][-1]["cycles"] for r in rows] if prep == "compaction" else None
+        print(f"| {m} | {prep} | {ms(g('e'))} | {ms(g('e_interior'))} | {st.mean(g('z')):.2f} | "
+              f"{st.mean(fb('z_mechanical')):.2f} | {st.mean(fb('rattlers')):.1f} | {st.mean(fb('sliding_fraction')):.3f} | "
+              f"{st.mean(g('grains')):.0f} | {'-' if cyc is None else '/'.join(map(str, cyc))} |")
 PY

@@ -37,7 +37,7 @@ fn interior_void_ratio_of_a_square_lattice() {
     // Window edges through disk centres: half disks, by the grid.
     let e = interior::void_ratio(&sim, 3.0 * r).unwrap();
     println!("window through centres: e = {e:.5} (exact {exact:.5})");
-    assert!((e - exact).abs() < 2e-3, "cut window: e {e}");
+    assert!((e - exact).abs() < 1e-3, "cut window: e {e}");
     // An inset that leaves no window has no void ratio.
     assert!(interior::void_ratio(&sim, 11.0 * r).is_none());
 }

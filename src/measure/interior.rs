@@ -1,16 +1,16 @@
 //! Void ratio in an interior window: the box inset by a distance from every
 //! wall, so that the looser packing against the walls (0.03–0.05 in e in a
 //! box 12 D50 wide) does not count. Each grain contributes its solid area
-//! times the fraction of its disk union inside the window: 1 or 0 for the
-//! grains wholly inside or outside, and for the few the window's edge cuts,
-//! the fraction of a fixed midpoint grid over the grain that lies in both
-//! (deterministic, error about a hundredth of a grain's area).
+//! times the fraction of it inside the window: 1 or 0 for the grains wholly
+//! inside or outside, and for the few the window's edge cuts, the fraction
+//! of its disks' area inside, each disk clipped by the window's edges in
+//! closed form (circular segments). That is exact for single disks away
+//! from the window's corners; for a clump it counts the member disks'
+//! overlaps inside and out alike, so the fraction stays close. It costs a
+//! few operations per disk, so every history row can afford it.
 
 use crate::math::Real;
 use crate::sim::Simulation;
-
-/// Grid points per side over a grain the window's edge cuts.
-const GRID: usize = 48;
 
 /// The interior window `[x0, x1, y0, y1]`: the walls' box inset by `inset`
 /// (m) on every side, or `None` without walls or when nothing is left.
@@ -49,26 +49,80 @@ pub fn void_ratio(sim: &Simulation, inset: Real) -> Option<Real> {
         } else if b[1] <= win[0] || b[0] >= win[1] || b[3] <= win[2] || b[2] >= win[3] {
             0.0
         } else {
-            let (mut in_union, mut in_both) = (0usize, 0usize);
-            for i in 0..GRID {
-                let x = b[0] + (i as Real + 0.5) * (b[1] - b[0]) / GRID as Real;
-                for j in 0..GRID {
-                    let y = b[2] + (j as Real + 0.5) * (b[3] - b[2]) / GRID as Real;
-                    let covered = disks
-                        .iter()
-                        .any(|d| (d.p.x - x).powi(2) + (d.p.y - y).powi(2) <= d.r * d.r);
-                    if covered {
-                        in_union += 1;
-                        if x >= win[0] && x <= win[1] && y >= win[2] && y <= win[3] {
-                            in_both += 1;
-                        }
-                    }
-                }
+            let (mut inside, mut all) = (0.0, 0.0);
+            for d in disks {
+                let area = std::f64::consts::PI * d.r * d.r;
+                // Signed distances from the centre to each edge, inward positive.
+                let h = [
+                    d.p.x - win[0],
+                    win[1] - d.p.x,
+                    d.p.y - win[2],
+                    win[3] - d.p.y,
+                ];
+                inside += if h.iter().filter(|&&h| h.abs() < d.r).count() >= 2 {
+                    // Cut by two edges (a corner, or a window narrower than
+                    // the disk): by a fixed grid over the disk.
+                    area * grid_fraction(d.p.x, d.p.y, d.r, &win)
+                } else {
+                    let cut: Real = h.iter().map(|&h| segment_outside(d.r, h)).sum();
+                    (area - cut).clamp(0.0, area)
+                };
+                all += area;
             }
-            in_both as Real / in_union.max(1) as Real
+            inside / all
         };
         solid += fraction * grains.area[g];
     }
     let area = (win[1] - win[0]) * (win[3] - win[2]);
     (solid > 0.0).then(|| (area - solid) / solid)
+}
+
+/// Grid points per side over a disk two window edges cut.
+const GRID: usize = 64;
+
+/// The fraction of the disk at `(x, y)` of radius `r` inside `win`, by a
+/// midpoint grid over its bounding square.
+fn grid_fraction(x: Real, y: Real, r: Real, win: &[Real; 4]) -> Real {
+    let (mut disk, mut both) = (0usize, 0usize);
+    for i in 0..GRID {
+        let px = x - r + (i as Real + 0.5) * 2.0 * r / GRID as Real;
+        for j in 0..GRID {
+            let py = y - r + (j as Real + 0.5) * 2.0 * r / GRID as Real;
+            if (px - x).powi(2) + (py - y).powi(2) <= r * r {
+                disk += 1;
+                if px >= win[0] && px <= win[1] && py >= win[2] && py <= win[3] {
+                    both += 1;
+                }
+            }
+        }
+    }
+    both as Real / disk.max(1) as Real
+}
+
+/// The area of a disk of radius `r` beyond a straight edge at signed
+/// distance `h` from its centre (positive: the centre is on the inner side).
+fn segment_outside(r: Real, h: Real) -> Real {
+    if h >= r {
+        0.0
+    } else if h <= -r {
+        std::f64::consts::PI * r * r
+    } else {
+        // Segment of height r − h: r²·acos(h/r) − h·sqrt(r² − h²).
+        r * r * (h / r).acos() - h * (r * r - h * h).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::segment_outside;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn segments_of_a_unit_disk() {
+        assert_eq!(segment_outside(1.0, 2.0), 0.0);
+        assert!((segment_outside(1.0, 0.0) - PI / 2.0).abs() < 1e-15);
+        assert!((segment_outside(1.0, -3.0) - PI).abs() < 1e-15);
+        let (a, b) = (segment_outside(1.0, 0.3), segment_outside(1.0, -0.3));
+        assert!((a + b - PI).abs() < 1e-14, "complementary segments");
+    }
 }

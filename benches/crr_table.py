@@ -1,0 +1,51 @@
+"""CRR at N = 15 per material and preparation from a sweep's crr.csv, beside
+the material's mean angularity factor AF (from `grainlab shapes list
+--json`), and Spearman's rank correlation of CRR with AF per preparation.
+usage: crr_table.py SWEEP_DIR [GRAINLAB_BINARY]"""
+import csv, json, subprocess, sys
+
+out = sys.argv[1]
+binary = sys.argv[2] if len(sys.argv) > 2 else "target/release/grainlab"
+af = {}
+for line in subprocess.run([binary, "shapes", "list", "--json"], capture_output=True, text=True, check=True).stdout.splitlines():
+    j = json.loads(line)
+    af[j["material"]] = j["af_mean"]
+rows = list(csv.DictReader(open(f"{out}/crr.csv")))
+
+
+def ranks(v):
+    order = sorted(range(len(v)), key=lambda k: v[k])
+    r = [0.0] * len(v)
+    i = 0
+    while i < len(order):
+        j = i
+        while j + 1 < len(order) and v[order[j + 1]] == v[order[i]]:
+            j += 1
+        for k in order[i:j + 1]:
+            r[k] = (i + j) / 2 + 1
+        i = j + 1
+    return r
+
+
+def spearman(x, y):
+    rx, ry = ranks(x), ranks(y)
+    n = len(x)
+    mx, my = sum(rx) / n, sum(ry) / n
+    cov = sum((a - mx) * (b - my) for a, b in zip(rx, ry))
+    return cov / (sum((a - mx) ** 2 for a in rx) * sum((b - my) ** 2 for b in ry)) ** 0.5
+
+
+print("| preparation | material | AF % | points | CRR(N=15) | 95 % interval |")
+print("|---|---|---|---|---|---|")
+for prep in ["pluviation", "compaction"]:
+    xs, ys = [], []
+    for r in sorted((r for r in rows if r["preparation"] == prep), key=lambda r: af.get(r["material"], 0)):
+        a = af.get(r["material"], float("nan"))
+        if r["CRR15"]:
+            xs.append(a)
+            ys.append(float(r["CRR15"]))
+            print(f"| {prep} | {r['material']} | {a:.1f} | {r['points']} | {float(r['CRR15']):.3f} | {float(r['CRR15_lo']):.3f}–{float(r['CRR15_hi']):.3f} |")
+        else:
+            print(f"| {prep} | {r['material']} | {a:.1f} | {r['points']} | no fit (fewer than two distinct N) | |")
+    if len(xs) >= 3:
+        print(f"\n{prep}: Spearman rank correlation of CRR(N=15) with AF = {spearman(xs, ys):+.2f} over {len(xs)} materials\n")
