@@ -219,6 +219,22 @@ impl Rig {
             && measure::unbalanced_force_ratio(&self.sim) < ubf
     }
 
+    /// What undrained (constant-volume) shear starts from: the area kept and
+    /// the sample's area-weighted D50 (m); an error naming `stage` unless
+    /// the sample is consolidated and has walls.
+    pub fn undrained_start(&self, stage: &str) -> Result<(Real, Real), RunError> {
+        if self.d.p0 <= 0.0 {
+            return Err(stage_err(
+                stage,
+                "needs a consolidated sample: put a consolidate or compact stage before it",
+            ));
+        }
+        let Some(w) = self.sim.walls() else {
+            return Err(stage_err(stage, "needs walls"));
+        };
+        Ok((w.area(), measure::d50(&self.sim)))
+    }
+
     /// The message of a servo stage that ran out of steps.
     pub fn not_reached(&self, target: Real, max_steps: u64) -> String {
         let s = measure::wall_stresses(&self.sim).unwrap_or([0.0; 4]);

@@ -10,7 +10,7 @@ use crate::error::InputError;
 use crate::math::Real;
 use crate::measure;
 use crate::protocol::events::{Criterion, RunEvent};
-use crate::protocol::rig::{stage_err, Rig};
+use crate::protocol::rig::Rig;
 use crate::protocol::run::{Liquefaction, RunError};
 use serde::{Deserialize, Serialize};
 
@@ -106,19 +106,9 @@ impl Stage for Cyclic {
     }
 
     fn enter(&self, st: &mut CyclicState, rig: &mut Rig) -> Result<(), RunError> {
-        if rig.d.p0 <= 0.0 {
-            return Err(stage_err(
-                Self::NAME,
-                "needs a consolidated sample: put a consolidate or compact stage before it",
-            ));
-        }
-        let Some(w) = rig.sim.walls() else {
-            return Err(stage_err(Self::NAME, "needs walls"));
-        };
-        st.area0 = w.area();
+        (st.area0, st.d50) = rig.undrained_start(Self::NAME)?;
         st.direction = 1.0;
         rig.d.loading.csr = rig.d.loading.pending_csr.take().unwrap_or(self.csr);
-        st.d50 = measure::d50(&rig.sim);
         st.e0 = rig.void_ratio();
         Ok(())
     }

@@ -11,7 +11,7 @@ use crate::control::constant_volume::shear_at_constant_area;
 use crate::error::InputError;
 use crate::math::Real;
 use crate::measure;
-use crate::protocol::rig::{stage_err, Rig};
+use crate::protocol::rig::Rig;
 use crate::protocol::run::RunError;
 use serde::{Deserialize, Serialize};
 
@@ -115,17 +115,7 @@ impl Stage for Undrained {
     }
 
     fn enter(&self, st: &mut UndrainedState, rig: &mut Rig) -> Result<(), RunError> {
-        if rig.d.p0 <= 0.0 {
-            return Err(stage_err(
-                Self::NAME,
-                "needs a consolidated sample: put a consolidate or compact stage before it",
-            ));
-        }
-        let Some(w) = rig.sim.walls() else {
-            return Err(stage_err(Self::NAME, "needs walls"));
-        };
-        st.area0 = w.area();
-        st.d50 = measure::d50(&rig.sim);
+        (st.area0, st.d50) = rig.undrained_start(Self::NAME)?;
         let p0 = rig.d.p0;
         let start = PathPoint {
             p: p0,
