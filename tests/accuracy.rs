@@ -75,7 +75,9 @@ fn more_disks_cover_an_angular_grain_better() {
     assert!(twelve.0 < three.0 / 4.0, "uncovered area");
     assert!(twelve.1 < three.1 / 2.0, "largest gap");
     assert!(twelve.2 < three.2, "SF of the union");
-    assert!(twelve.0 < 0.01, "the library's default covers 99 %");
+    // Area-matched: what the union leaves uncovered it adds outside, so
+    // coverage is a little below the unscaled fit's 99.4 %.
+    assert!(twelve.0 < 0.015, "the library's default covers 98.5 %");
 }
 
 #[test]

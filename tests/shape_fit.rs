@@ -1,7 +1,9 @@
-//! Contract: automatic clump fitting on analytic shapes. A circle is one
-//! disk covering 100 %; an ellipse and a square are covered more as the
-//! disk budget grows; every disk stays inside the outline within the
-//! tolerance; the fit beats the plain greedy largest-inscribed-circle fill.
+//! Contract: automatic clump fitting on analytic shapes. A circle (and a
+//! near-circle within the roundness) is one disk covering 100 %; the union
+//! of a fit has the outline's area exactly; an ellipse and a square are
+//! covered more as the disk budget grows; before the area scaling every
+//! disk stays inside the outline within the tolerance; the fit beats the
+//! plain greedy largest-inscribed-circle fill.
 
 use grainlab::geometry::Outline;
 use grainlab::shapes::fit::{fit, FitParams, Method};
@@ -27,12 +29,57 @@ fn circle_is_one_disk_covering_everything() {
     );
 }
 
+#[test]
+fn a_slightly_elongated_bead_is_one_disk_an_ellipse_is_not() {
+    let bead = polygon(256, |t| Vec2::new(1.03 * t.cos(), t.sin()));
+    let f = fit(&bead, &FitParams::default());
+    assert_eq!(f.disks.len(), 1, "aspect 1.03 is within the roundness");
+    let r = (bead.area() / std::f64::consts::PI).sqrt();
+    assert!((f.disks[0].radius - r).abs() < 1e-12, "equal-area disk");
+    let egg = polygon(256, |t| Vec2::new(1.2 * t.cos(), t.sin()));
+    assert!(fit(&egg, &FitParams::default()).disks.len() > 1);
+}
+
+#[test]
+fn the_union_has_the_outline_area() {
+    let ellipse = polygon(256, |t| Vec2::new(2.0 * t.cos(), t.sin()));
+    let notch = Outline::new(vec![
+        Vec2::new(0.0, 0.0),
+        Vec2::new(3.0, 0.0),
+        Vec2::new(3.0, 2.0),
+        Vec2::new(1.5, 0.8),
+        Vec2::new(0.0, 2.0),
+    ])
+    .unwrap()
+    .normalized();
+    for (name, shape) in [("ellipse", &ellipse), ("notched", &notch)] {
+        for budget in [2, 5, 12] {
+            let f = fit(
+                shape,
+                &FitParams {
+                    budget,
+                    ..FitParams::default()
+                },
+            );
+            let union = grainlab::model::clump::union_moments(&f.disks).area;
+            assert!(
+                (union / shape.area() - 1.0).abs() < 1e-12,
+                "{name}, {budget} disks: union/outline {}",
+                union / shape.area()
+            );
+        }
+    }
+}
+
 fn inside_within_tolerance(o: &Outline, f: &grainlab::shapes::fit::Fit, tol: f64) {
     let d = grainlab::shapes::fit::equivalent_diameter(o);
     let b = o.boundary();
+    let c = o.centroid();
     for k in &f.disks {
-        assert!(b.contains(k.offset), "disk centre {:?} outside", k.offset);
-        let protrusion = k.radius - b.distance(k.offset);
+        // Undo the area scaling about the centroid.
+        let (offset, radius) = (c + (k.offset - c) / f.scale, k.radius / f.scale);
+        assert!(b.contains(offset), "disk centre {offset:?} outside");
+        let protrusion = radius - b.distance(offset);
         assert!(
             protrusion <= tol * d + 1e-12,
             "disk leaves the outline by {:.4} D",
@@ -72,7 +119,8 @@ fn ellipse_and_square_coverage_rise_with_the_budget() {
             last = f.coverage;
         }
         println!("{name}:{line}");
-        assert!(last > 0.99, "{name}: 48 disks cover {last}");
+        // Area-matched: the union gives back outside what it leaves uncovered.
+        assert!(last > 0.98, "{name}: 48 disks cover {last}");
         let one = fit(
             shape,
             &FitParams {

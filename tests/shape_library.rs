@@ -6,6 +6,8 @@
 //! * Materials rank as the paper says by mean AF, Ottawa Angular has the
 //!   highest mean SF; at the default budget of 12 disks every grain covers
 //!   ≥ 88 %, means ≥ 94 % (rounded), ≥ 90 % (angular), ≥ 99 % (glass beads).
+//! * The union of every grain's disks has its outline's area (1.000 ±
+//!   0.002, by construction) and every glass bead is one disk.
 //! * The loader names the grain whose area is off.
 
 use grainlab::shapes::fit::FitParams;
@@ -36,7 +38,18 @@ fn files_load_with_everything_each_grain_needs() {
                 "{}",
                 g.provenance
             );
-            assert!(g.mass.union_area > 0.8 && g.mass.union_area < 1.05);
+            let union = grainlab::model::clump::union_moments(&g.disk_shapes()).area;
+            assert!(
+                (union / o.area() - 1.0).abs() < 2e-3,
+                "{} grain {}: union/outline {}",
+                m.key,
+                g.id,
+                union / o.area()
+            );
+            assert!((g.mass.union_area - union).abs() < 1e-12, "recorded union");
+            if m.key == "glass_beads" {
+                assert_eq!(g.disks.len(), 1, "glass bead {} is one disk", g.id);
+            }
             assert!(g.mass.inertia_exact > 0.0 && g.mass.inertia_paper > 0.0);
             // Distinct grains.
             for h in &f.grains[..k] {

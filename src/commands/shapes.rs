@@ -4,6 +4,7 @@ use super::Fail;
 use crate::cli::ShapesAction;
 use grainlab::geometry::Outline;
 use grainlab::io::output::write_atomic;
+use grainlab::model::clump::union_moments;
 use grainlab::shapes::fit::{fit, FitParams, Method};
 use grainlab::shapes::library::{self, GrainRecord, MaterialFile};
 use grainlab::shapes::{draw, image, svg};
@@ -49,10 +50,19 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
                 let (af, af_sd) = mean_sd(g.iter().map(|x| x.descriptors.af));
                 let (cov, _) = mean_sd(g.iter().map(|x| x.coverage));
                 let (disks, _) = mean_sd(g.iter().map(|x| x.disks.len() as f64));
+                // Union over outline area, measured anew from the disks.
+                let ratio = g.iter().map(|x| {
+                    let outline = x.outline().map(|o| o.area()).unwrap_or(f64::NAN);
+                    union_moments(&x.disk_shapes()).area / outline
+                });
+                let (lo, hi) = ratio.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| {
+                    (a.min(r), b.max(r))
+                });
                 rows.push(serde_json::json!({
                     "material": key, "name": f.material, "grains": g.len(),
                     "sf_mean": sf, "sf_sd": sf_sd, "af_mean": af, "af_sd": af_sd,
                     "coverage_mean": cov, "disks_mean": disks,
+                    "union_over_outline_min": lo, "union_over_outline_max": hi,
                 }));
             }
             if json {
@@ -61,12 +71,18 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
                 }
             } else {
                 println!(
-                    "{:<20} {:>6} {:>14} {:>14} {:>10} {:>6}",
-                    "material", "grains", "SF % (sd)", "AF % (sd)", "coverage", "disks"
+                    "{:<20} {:>6} {:>14} {:>14} {:>10} {:>6}  {:>15}",
+                    "material",
+                    "grains",
+                    "SF % (sd)",
+                    "AF % (sd)",
+                    "coverage",
+                    "disks",
+                    "union/outline"
                 );
                 for r in rows {
                     println!(
-                        "{:<20} {:>6} {:>7.1} ({:>4.1}) {:>7.1} ({:>4.1}) {:>9.2}% {:>6.1}",
+                        "{:<20} {:>6} {:>7.1} ({:>4.1}) {:>7.1} ({:>4.1}) {:>9.2}% {:>6.1}  {:.4}–{:.4}",
                         r["material"].as_str().unwrap_or(""),
                         r["grains"],
                         r["sf_mean"].as_f64().unwrap_or(0.0),
@@ -74,7 +90,9 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
                         r["af_mean"].as_f64().unwrap_or(0.0),
                         r["af_sd"].as_f64().unwrap_or(0.0),
                         100.0 * r["coverage_mean"].as_f64().unwrap_or(0.0),
-                        r["disks_mean"].as_f64().unwrap_or(0.0)
+                        r["disks_mean"].as_f64().unwrap_or(0.0),
+                        r["union_over_outline_min"].as_f64().unwrap_or(f64::NAN),
+                        r["union_over_outline_max"].as_f64().unwrap_or(f64::NAN)
                     );
                 }
             }

@@ -16,6 +16,15 @@
 //! * [`Method::GreedyInscribed`]: the plain baseline — each time the
 //!   largest inscribed circle centred on a still-uncovered sample.
 //!
+//! Two rules come before and after the search:
+//!
+//! * an outline round enough — every boundary point within `roundness · D`
+//!   of the equal-area circle about its centroid — is that one disk (a glass
+//!   bead is a disk, not a clump that can touch a neighbour twice);
+//! * the chosen disks are scaled about the outline's centroid so that the
+//!   area of their union equals the outline's exactly. Contacts and mass see
+//!   the union, the void ratio sees the grain's area: they are one number.
+//!
 //! Coverage is finally measured on a grid three times finer, and the largest
 //! outline-to-union distance on 512 boundary points.
 
@@ -44,6 +53,12 @@ pub struct FitParams {
     pub tolerance: Real,
     /// Grid cells per `D` for the fit. Default 60; finer is slower.
     pub resolution: usize,
+    /// An outline whose points all lie within `roundness · D` of its
+    /// equal-area circle is fitted as that one disk. Default 0.02: it takes
+    /// aspect ratios up to about 1.08, as in manufactured beads (the
+    /// built-in glass beads deviate by at most 0.011); the next-roundest
+    /// built-in material, Ottawa Rounded, deviates by 0.03–0.08.
+    pub roundness: Real,
     /// The method.
     pub method: Method,
 }
@@ -54,6 +69,7 @@ impl Default for FitParams {
             budget: 12,
             tolerance: 0.01,
             resolution: 60,
+            roundness: 0.02,
             method: Method::Optimised,
         }
     }
@@ -68,6 +84,10 @@ pub struct Fit {
     pub coverage: Real,
     /// Largest distance from the outline to the union of the disks, over `D`.
     pub max_gap: Real,
+    /// The factor the searched disks were scaled by about the centroid to
+    /// match the outline's area (1 for a single round disk). Before it,
+    /// every disk was inside the outline within the tolerance.
+    pub scale: Real,
 }
 
 /// Equivalent diameter of an outline.
@@ -183,24 +203,63 @@ impl Samples {
 /// Fits disks to an outline.
 pub fn fit(outline: &Outline, params: &FitParams) -> Fit {
     let d = equivalent_diameter(outline);
-    let samples = Samples::new(outline, d / params.resolution as Real, params.tolerance * d);
-    let chosen = match params.method {
-        Method::Optimised => optimised(&samples, params.budget),
-        Method::GreedyInscribed => greedy_inscribed(&samples, params.budget),
+    let (disks, scale) = match single_disk(outline, params.roundness * d) {
+        Some(disk) => (vec![disk], 1.0),
+        None => {
+            let samples =
+                Samples::new(outline, d / params.resolution as Real, params.tolerance * d);
+            let chosen = match params.method {
+                Method::Optimised => optimised(&samples, params.budget),
+                Method::GreedyInscribed => greedy_inscribed(&samples, params.budget),
+            };
+            let disks: Vec<DiskShape> = chosen
+                .iter()
+                .map(|&c| DiskShape {
+                    offset: samples.pos[c],
+                    radius: samples.radius[c],
+                })
+                .collect();
+            area_matched(outline, disks)
+        }
     };
-    let disks: Vec<DiskShape> = chosen
-        .iter()
-        .map(|&c| DiskShape {
-            offset: samples.pos[c],
-            radius: samples.radius[c],
-        })
-        .collect();
     let (coverage, max_gap) = assess(outline, &disks);
     Fit {
         disks,
         coverage,
         max_gap,
+        scale,
     }
+}
+
+/// The equal-area disk about the outline's centroid, if every boundary
+/// point lies within `tol` of its circle.
+fn single_disk(outline: &Outline, tol: Real) -> Option<DiskShape> {
+    let c = outline.centroid();
+    let radius = (outline.area() / PI).sqrt();
+    let off = |p: &Vec2| ((p - c).norm() - radius).abs();
+    (outline.points().iter().map(off).fold(0.0, Real::max) <= tol
+        && outline.resample(512).iter().map(off).fold(0.0, Real::max) <= tol)
+        .then_some(DiskShape { offset: c, radius })
+}
+
+/// `disks` scaled about the outline's centroid so that their union has the
+/// outline's area (a union's area scales with the square of the factor),
+/// and the factor.
+fn area_matched(outline: &Outline, disks: Vec<DiskShape>) -> (Vec<DiskShape>, Real) {
+    let union = crate::model::clump::union_moments(&disks).area;
+    if disks.is_empty() || union <= 0.0 {
+        return (disks, 1.0);
+    }
+    let c = outline.centroid();
+    let s = (outline.area() / union).sqrt();
+    let scaled = disks
+        .into_iter()
+        .map(|k| DiskShape {
+            offset: c + s * (k.offset - c),
+            radius: s * k.radius,
+        })
+        .collect();
+    (scaled, s)
 }
 
 fn greedy_inscribed(s: &Samples, budget: usize) -> Vec<usize> {

@@ -241,6 +241,9 @@ pub struct GeneratorRecord {
     pub disk_budget: usize,
     /// Tolerance of the fit over the equivalent diameter.
     pub fit_tolerance: Real,
+    /// Roundness under which an outline is one disk, over the equivalent
+    /// diameter.
+    pub one_disk_roundness: Real,
 }
 
 /// One material's file.
@@ -291,6 +294,7 @@ pub fn build_material(m: &Material, fit_params: &FitParams) -> MaterialFile {
             params: m.params,
             disk_budget: fit_params.budget,
             fit_tolerance: fit_params.tolerance,
+            one_disk_roundness: fit_params.roundness,
         }),
         grains,
     }
