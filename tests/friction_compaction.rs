@@ -1,8 +1,11 @@
 //! Contract: friction-controlled compaction (`preparation.mu_prep`)
 //! compacts with the lower friction, restores the sample's friction and
 //! re-equilibrates at p0; from the same circles it ends denser than the
-//! paper's compaction at full friction. A `mu_prep` at or above the
-//! sample's friction is refused, naming the field.
+//! paper's compaction at full friction (`mu_factor = 1`). The friction
+//! ladder (default `mu_factor = 0.97`) lowers the friction rung by rung
+//! while the void ratio is above the target, stops at the first rung at or
+//! below it, restores the friction and says whether the target was
+//! reached. A `mu_factor` outside (0, 1] is refused, naming the field.
 
 use grainlab::io::preset::Preset;
 use grainlab::protocol::RunEvent;
@@ -36,8 +39,8 @@ fn e_after(text: &str) -> (f64, grainlab::protocol::Run) {
 
 #[test]
 fn lower_friction_compacts_denser_and_is_restored() {
-    let (e_paper, _) = e_after(&preset(""));
-    let (e_fc, run) = e_after(&preset("mu_prep = 0.0"));
+    let (e_paper, _) = e_after(&preset("mu_factor = 1"));
+    let (e_fc, run) = e_after(&preset("mu_prep = 0.0\nmu_factor = 1"));
     println!("e at 40 kPa: full friction {e_paper:.4}, friction-controlled {e_fc:.4}");
     assert!(e_fc < e_paper - 0.005, "{e_fc} vs {e_paper}");
     assert_eq!(run.sim().params().mu, 0.25, "friction restored");
@@ -56,12 +59,54 @@ fn lower_friction_compacts_denser_and_is_restored() {
 }
 
 #[test]
-fn mu_prep_must_be_below_the_friction() {
-    let e = Preset::parse(&preset("mu_prep = 0.3"), Path::new("c.toml"))
-        .unwrap_err()
-        .to_string();
+fn the_ladder_lowers_friction_until_the_target_and_says_so() {
+    // Circles at full friction jam looser than 0.23 here (e_paper above);
+    // the ladder brings them to it.
+    let (e_paper, _) = e_after(&preset("mu_factor = 1"));
+    let target = e_paper - 0.01;
+    let (e, run) = e_after(&preset(&format!("target_void_ratio = {target}")));
+    let rungs: Vec<f64> = run
+        .events()
+        .iter()
+        .filter_map(|e| match e {
+            RunEvent::FrictionLowered { mu, e, .. } => {
+                assert!(*e > target, "lowered only above the target: {e}");
+                Some(*mu)
+            }
+            _ => None,
+        })
+        .collect();
+    println!("full friction {e_paper:.4}; ladder to {target:.4}: {e:.4} after {rungs:?}");
+    assert!(!rungs.is_empty(), "the friction was lowered");
+    for w in rungs.windows(2) {
+        assert!((w[1] / w[0] - 0.97).abs() < 1e-12, "rungs x0.97: {rungs:?}");
+    }
+    assert_eq!(run.sim().params().mu, 0.25, "friction restored");
+    let last = run
+        .events()
+        .iter()
+        .rev()
+        .find_map(|ev| match ev {
+            RunEvent::Compacted { e, reached, .. } => Some((*e, *reached)),
+            _ => None,
+        })
+        .expect("the end of compaction is reported");
+    assert_eq!(last.1, (last.0 - target).abs() <= 0.003);
     assert!(
-        e.contains("c.toml:") && e.contains("preparation.mu_prep") && e.contains("below"),
-        "{e}"
+        e < target + 0.003,
+        "at or below the target: {e} vs {target}"
     );
+}
+
+#[test]
+fn mu_factor_outside_0_1_is_refused() {
+    for bad in ["0", "1.5", "-0.1"] {
+        let e = Preset::parse(&preset(&format!("mu_factor = {bad}")), Path::new("c.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("c.toml") && e.contains("mu_factor") && e.contains("(0, 1]"),
+            "{e}"
+        );
+    }
 }

@@ -5,6 +5,9 @@
 //!   and the overlaps it creates in a dense box of Ottawa Angular grains relax
 //!   with bounded kinetic energy and no instability.
 //! * Gravity only where a stage needs it: off after pluviation.
+//! * One deposition for every material: the same release positions,
+//!   columns and box for all six, and no two converted grains of any of
+//!   them overlapping at release.
 
 use grainlab::prep::build::{self, Orientation};
 use grainlab::prep::psd::{area_quantile, SizeDistribution};
@@ -129,4 +132,48 @@ fn pluviation_switches_gravity_off_afterwards() {
         top > 2.3e-3 && top < 3.0e-3,
         "top wall placed on the cropped sample: {top}"
     );
+}
+
+#[test]
+fn every_material_falls_from_the_same_cloud_without_overlaps() {
+    let psd = SizeDistribution::default();
+    let (w, h) = (5e-3, 5e-3);
+    let first = library::load(lib(), library::keys()[0]).unwrap();
+    let (reference, box0) = build::cloud(&psd, Some(&first), w, h, 7);
+    for key in library::keys() {
+        let m = library::load(lib(), key).unwrap();
+        let (circles, walls) = build::cloud(&psd, Some(&m), w, h, 7);
+        assert_eq!(circles, reference, "{key}: the release positions differ");
+        assert_eq!(walls.pos, box0.pos, "{key}: the box differs");
+        // Converted in place, no two grains' disks overlap.
+        let grains = build::convert(&circles, Some(&m), Orientation::Random, 7);
+        let disks: Vec<Vec<(grainlab::Vec2, f64)>> = grains
+            .iter()
+            .map(|g| {
+                let (s, c) = g.theta.sin_cos();
+                g.disks
+                    .iter()
+                    .map(|d| {
+                        let o = d.offset;
+                        (
+                            g.pos + grainlab::Vec2::new(c * o.x - s * o.y, s * o.x + c * o.y),
+                            d.radius,
+                        )
+                    })
+                    .collect()
+            })
+            .collect();
+        for i in 0..disks.len() {
+            for j in 0..i {
+                for &(a, ra) in &disks[i] {
+                    for &(b, rb) in &disks[j] {
+                        assert!(
+                            (a - b).norm() > ra + rb,
+                            "{key}: grains {i} and {j} overlap at release"
+                        );
+                    }
+                }
+            }
+        }
+    }
 }

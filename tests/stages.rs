@@ -95,7 +95,7 @@ fn an_unstable_run_exits_one_and_keeps_its_outputs() {
     std::fs::create_dir_all(&d).unwrap();
     let preset = BY_HAND.replace(
         "[preparation]",
-        "[engine]\ndt = { factor = 2.0 }\n[preparation]",
+        "[engine]\ndt = { factor = 3.0 }\n[preparation]",
     );
     std::fs::write(d.join("p.toml"), preset).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_grainlab"))

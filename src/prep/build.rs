@@ -6,10 +6,11 @@ use super::psd::SizeDistribution;
 use crate::math::{Real, Vec2};
 use crate::model::{DiskShape, Walls};
 use crate::scene::GrainSpec;
-use crate::shapes::library::MaterialFile;
+use crate::shapes::library::{self, MaterialFile};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::{PI, TAU};
+use std::sync::OnceLock;
 
 /// How converted grains are oriented.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -86,9 +87,27 @@ pub fn max_extent(material: Option<&MaterialFile>) -> Real {
     })
 }
 
+/// The extent the release lattice is spaced for: the largest
+/// [`max_extent`] over the built-in materials, or `material`'s if it is
+/// more extended. Every built-in material therefore falls from the same
+/// positions, in the same columns, from the same height — one random
+/// assembly converted in place, as the paper did.
+pub fn release_extent(material: Option<&MaterialFile>) -> Real {
+    static BUILTIN: OnceLock<Real> = OnceLock::new();
+    let builtin = *BUILTIN.get_or_init(|| {
+        library::keys()
+            .into_iter()
+            .filter_map(library::builtin_file)
+            .map(|m| max_extent(Some(&m)))
+            .fold(max_extent(None), Real::max)
+    });
+    builtin.max(max_extent(material))
+}
+
 /// A cloud for dry pluviation: enough grains for a `width × height` sample
 /// after settling (with a margin), on a jittered lattice wide enough that no
-/// two grains touch, in a box `width` wide and open far above.
+/// two grains of any built-in material touch ([`release_extent`]), in a box
+/// `width` wide and open far above.
 pub fn cloud(
     psd: &SizeDistribution,
     material: Option<&MaterialFile>,
@@ -99,7 +118,7 @@ pub fn cloud(
     // Settled 2D sands reach solid fractions ~0.75-0.8; ask for 30 % more.
     let n = psd.count_for_area(1.3 * 0.8 * width * height);
     let d = psd.sample(n, seed);
-    let pitch = 2.0 * max_extent(material) * psd.d_max * 1.15;
+    let pitch = 2.0 * release_extent(material) * psd.d_max * 1.15;
     let cols = ((width / pitch).floor() as usize).max(1);
     let slack = width / cols as Real - pitch;
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5EED);

@@ -96,7 +96,29 @@ pub enum RunEvent {
         /// Void ratio there.
         e: Real,
     },
-    /// Friction-controlled compaction: the sample's friction is back.
+    /// Compaction done at p0: the void ratio reached and whether it is
+    /// within the tolerance of the target.
+    Compacted {
+        /// Step.
+        step: u64,
+        /// Void ratio on the compaction's measure.
+        e: Real,
+        /// The target.
+        target_e: Real,
+        /// Within `TARGET_TOLERANCE`.
+        reached: bool,
+    },
+    /// Friction ladder: the friction was lowered one rung.
+    FrictionLowered {
+        /// Step.
+        step: u64,
+        /// The friction coefficient now.
+        mu: Real,
+        /// Void ratio (on the compaction's measure) that was still above
+        /// the target.
+        e: Real,
+    },
+    /// Friction-controlled compaction done: the sample's friction is back.
     FrictionRestored {
         /// Step.
         step: u64,
@@ -198,6 +220,25 @@ impl fmt::Display for RunEvent {
             } => write!(
                 f,
                 "step {step}: at {stress:.0} Pa after {cycles} unload/reload cycles, e = {e:.4}"
+            ),
+            RunEvent::Compacted {
+                step,
+                e,
+                target_e,
+                reached,
+            } => write!(
+                f,
+                "step {step}: compacted to e = {e:.4}; target {target_e} ± {} {}",
+                crate::protocol::stages::compact::TARGET_TOLERANCE,
+                match (reached, e > target_e) {
+                    (true, _) => "reached",
+                    (false, true) => "not reached (looser)",
+                    (false, false) => "not reached (denser)",
+                }
+            ),
+            RunEvent::FrictionLowered { step, mu, e } => write!(
+                f,
+                "step {step}: e = {e:.4} above the target; friction lowered to mu = {mu:.4}"
             ),
             RunEvent::FrictionRestored { step, mu, e } => write!(
                 f,

@@ -404,6 +404,12 @@ pub fn load(dir: &Path, key: &str) -> Result<MaterialFile, InputError> {
     }
 }
 
+/// The built-in copy of material `key` compiled into the binary.
+pub fn builtin_file(key: &str) -> Option<MaterialFile> {
+    let text = embedded(key)?;
+    MaterialFile::parse(text, Path::new(&format!("<built-in {key}>"))).ok()
+}
+
 /// Keys of the built-in materials.
 pub fn keys() -> Vec<&'static str> {
     MATERIALS.iter().map(|m| m.key).collect()

@@ -12,6 +12,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../../presets/teaching_consolidation.toml"),
     ),
     (
+        "ottawa_rounded_cyclic",
+        include_str!("../../../presets/ottawa_rounded_cyclic.toml"),
+    ),
+    (
         "glass_beads_pluviation",
         include_str!("../../../presets/glass_beads_pluviation.toml"),
     ),

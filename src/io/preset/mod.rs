@@ -256,21 +256,6 @@ impl Preset {
         for st in self.preparation_stages(consolidation.as_ref())? {
             st.validate("preparation")?;
         }
-        if let PreparationSpec::Compaction {
-            mu_prep: Some(m), ..
-        } = self.preparation
-        {
-            if m >= self.engine.mu {
-                return Err(InputError::range(
-                    "preparation.mu_prep",
-                    m,
-                    &format!(
-                        "must be below engine.mu = {} (it is restored afterwards)",
-                        self.engine.mu
-                    ),
-                ));
-            }
-        }
         for (k, st) in self.stages.iter().enumerate() {
             st.validate(&format!("stage[{k}]"))?;
         }
@@ -309,12 +294,13 @@ impl Preset {
     /// The compaction stage of a compaction preparation.
     fn compact(&self, c: &ConsolidationSpec) -> Compact {
         let d = Compact::default();
-        let (target_e, unload, max_cycles, mu_prep, measure) = match self.preparation {
+        let (target_e, unload, max_cycles, mu_prep, mu_factor, measure) = match self.preparation {
             PreparationSpec::Compaction {
                 target_void_ratio,
                 unload,
                 max_cycles,
                 mu_prep,
+                mu_factor,
                 target_measure,
                 ..
             } => (
@@ -322,9 +308,17 @@ impl Preset {
                 unload,
                 max_cycles,
                 mu_prep,
+                mu_factor,
                 target_measure,
             ),
-            _ => (d.target_e, d.unload, d.max_cycles, d.mu_prep, d.measure),
+            _ => (
+                d.target_e,
+                d.unload,
+                d.max_cycles,
+                d.mu_prep,
+                d.mu_factor,
+                d.measure,
+            ),
         };
         Compact {
             p0: c.p0,
@@ -335,6 +329,7 @@ impl Preset {
             ubf: c.ubf,
             max_speed: c.max_speed,
             mu_prep,
+            mu_factor,
             measure,
             ..d
         }

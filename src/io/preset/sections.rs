@@ -258,6 +258,12 @@ pub enum PreparationSpec {
         /// the paper's compaction).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         mu_prep: Option<Real>,
+        /// Lower the friction by this factor at each equilibrium above the
+        /// target, (0, 1] (the friction ladder). 1: fixed friction with
+        /// unload/reload cycles — the paper's compaction without `mu_prep`.
+        /// Default 0.97.
+        #[serde(default = "mu_factor")]
+        mu_factor: Real,
         /// The measure `target_void_ratio` is stated on: `box` (default) or
         /// `interior`.
         #[serde(default)]
@@ -293,6 +299,9 @@ fn unload() -> Real {
 fn max_cycles() -> u32 {
     Compact::default().max_cycles
 }
+fn mu_factor() -> Real {
+    Compact::default().mu_factor
+}
 
 impl PreparationSpec {
     /// The default pluviation or compaction, by name.
@@ -308,6 +317,7 @@ impl PreparationSpec {
                 unload: unload(),
                 max_cycles: max_cycles(),
                 mu_prep: None,
+                mu_factor: mu_factor(),
                 target_measure: Measure::Box,
             }),
             _ => None,

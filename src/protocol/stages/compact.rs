@@ -4,9 +4,16 @@
 //!
 //! Friction-controlled compaction (`mu_prep`, a documented deviation from
 //! the paper, the standard DEM remedy when cycles alone cannot densify):
-//! the same, with the friction coefficient lowered to `mu_prep`; then the
-//! friction is restored and the sample re-equilibrated at `p0`.
-//! `measure` says on which void ratio the target is stated.
+//! the sample is compacted to `p0` with the friction coefficient set to
+//! `mu_prep` (default: the sample's own). With `mu_factor < 1` the
+//! friction is then lowered by that factor at every equilibrium at `p0`
+//! while the void ratio is above `target_e` — the friction ladder of YADE's
+//! triaxial tutorial, which lands within a small step of the target —
+//! instead of unload/reload cycles. Either way the friction is finally
+//! restored and the sample re-equilibrated at `p0`. `measure` says on which
+//! void ratio the target is stated; the end says whether the void ratio is
+//! within [`TARGET_TOLERANCE`] of it. A sample already denser than the
+//! target at its first equilibrium stays denser: compaction only densifies.
 
 use super::consolidate::servo_checks;
 use super::{check, check_stress, Stage};
@@ -37,10 +44,14 @@ pub struct Compact {
     pub max_speed: Real,
     /// Give up after this many steps. Default 20 000 000.
     pub max_steps: u64,
-    /// Friction coefficient while compacting, [0, μ); none (default): the
-    /// paper's compaction at the sample's friction.
+    /// Friction coefficient while compacting (the ladder's first rung),
+    /// [0, 10); none (default): the sample's friction.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mu_prep: Option<Real>,
+    /// The factor the friction is lowered by at each equilibrium above the
+    /// target, (0, 1]. 1: fixed friction with unload/reload cycles (the
+    /// paper's compaction when `mu_prep` is absent too). Default 0.97.
+    pub mu_factor: Real,
     /// The void ratio `target_e` is stated on: `box` (default) or `interior`.
     pub measure: Measure,
 }
@@ -69,6 +80,7 @@ impl Default for Compact {
             max_speed: c.max_speed,
             max_steps: c.max_steps,
             mu_prep: None,
+            mu_factor: 0.97,
             measure: Measure::Box,
         }
     }
@@ -87,6 +99,44 @@ pub struct CompactState {
     pub mu: Real,
     /// Friction-controlled: restored, re-equilibrating at p0.
     pub restored: bool,
+    /// Friction-controlled: the friction compacting now.
+    pub mu_now: Real,
+    /// Friction-controlled: times the friction was lowered.
+    pub lowered: u32,
+}
+
+/// The ladder stops lowering the friction below this: the sample is then as
+/// dense as friction can make it.
+pub const MU_FLOOR: Real = 1e-3;
+
+/// How close to `target_e` a compacted sample must be to count as reached.
+pub const TARGET_TOLERANCE: Real = 0.003;
+
+impl Compact {
+    /// Friction-controlled: the friction is changed and restored.
+    fn controls_friction(&self) -> bool {
+        self.mu_prep.is_some() || self.mu_factor < 1.0
+    }
+
+    fn void_ratio(&self, rig: &Rig) -> Real {
+        match self.measure {
+            Measure::Box => rig.void_ratio(),
+            Measure::Interior => rig.interior_void_ratio(),
+        }
+    }
+
+    /// At p0 for good: says how close to the target it came.
+    fn done(&self, rig: &mut Rig) -> Result<bool, RunError> {
+        rig.d.p0 = self.p0;
+        let e = self.void_ratio(rig);
+        rig.event(RunEvent::Compacted {
+            step: rig.total_steps(),
+            e,
+            target_e: self.target_e,
+            reached: (e - self.target_e).abs() <= TARGET_TOLERANCE,
+        });
+        Ok(true)
+    }
 }
 
 impl Stage for Compact {
@@ -116,14 +166,21 @@ impl Stage for Compact {
                 "must be in [0, 10) (friction while compacting)",
             )?;
         }
+        check(
+            &f("mu_factor"),
+            self.mu_factor,
+            self.mu_factor > 0.0 && self.mu_factor <= 1.0,
+            "must be in (0, 1] (1: fixed friction)",
+        )?;
         servo_checks(at, self.tolerance, self.ubf, self.max_speed, self.max_steps)
     }
 
     fn enter(&self, st: &mut CompactState, rig: &mut Rig) -> Result<(), RunError> {
         st.target = self.p0;
         st.mu = rig.sim.params().mu;
-        if let Some(m) = self.mu_prep {
-            rig.sim.set_friction(m);
+        st.mu_now = self.mu_prep.unwrap_or(st.mu);
+        if self.controls_friction() {
+            rig.sim.set_friction(st.mu_now);
         }
         rig.set_servo(self.p0, self.max_speed);
         Ok(())
@@ -136,13 +193,9 @@ impl Stage for Compact {
                 st.target = self.p0;
                 rig.set_servo(self.p0, self.max_speed);
             } else if st.restored {
-                rig.d.p0 = self.p0;
-                return Ok(true);
+                return self.done(rig);
             } else {
-                let e = match self.measure {
-                    Measure::Box => rig.void_ratio(),
-                    Measure::Interior => rig.interior_void_ratio(),
-                };
+                let e = self.void_ratio(rig);
                 rig.event(RunEvent::CompactionCycle {
                     step: rig.total_steps(),
                     stress: self.p0,
@@ -150,10 +203,19 @@ impl Stage for Compact {
                     e,
                 });
                 rig.record(Self::NAME);
-                if e <= self.target_e || st.cycles >= self.max_cycles {
-                    if self.mu_prep.is_none() {
-                        rig.d.p0 = self.p0;
-                        return Ok(true);
+                let ladder = self.mu_factor < 1.0;
+                if ladder && e > self.target_e && st.mu_now * self.mu_factor >= MU_FLOOR {
+                    st.mu_now *= self.mu_factor;
+                    st.lowered += 1;
+                    rig.sim.set_friction(st.mu_now);
+                    rig.event(RunEvent::FrictionLowered {
+                        step: rig.total_steps(),
+                        mu: st.mu_now,
+                        e,
+                    });
+                } else if ladder || e <= self.target_e || st.cycles >= self.max_cycles {
+                    if !self.controls_friction() {
+                        return self.done(rig);
                     }
                     // Friction back, then equilibrium again at p0.
                     st.restored = true;
@@ -180,13 +242,25 @@ impl Stage for Compact {
         Ok(false)
     }
 
-    fn describe(&self, st: Option<&CompactState>, _rig: &Rig) -> String {
-        let how = match self.mu_prep {
-            Some(m) if st.is_some_and(|s| s.restored) => {
-                format!("friction restored after compaction at mu = {m}, re-equilibrating; ")
+    fn describe(&self, st: Option<&CompactState>, rig: &Rig) -> String {
+        let start = self.mu_prep.unwrap_or(rig.sim.params().mu);
+        let how = match st {
+            Some(s) if s.restored => format!(
+                "friction restored after compaction at mu = {:.4}, re-equilibrating; ",
+                s.mu_now
+            ),
+            _ if self.mu_factor < 1.0 => {
+                return format!(
+                    "friction ladder at {:.0} kPa from mu = {start} (x{} a rung, now {:.4}) towards e = {}{}",
+                    self.p0 / 1e3,
+                    self.mu_factor,
+                    st.map_or(start, |s| s.mu_now),
+                    self.target_e,
+                    if self.measure == Measure::Interior { " (interior)" } else { "" },
+                );
             }
-            Some(m) => format!("friction-controlled (mu = {m}) "),
-            None => String::new(),
+            _ if self.controls_friction() => format!("friction-controlled (mu = {start}) "),
+            _ => String::new(),
         };
         format!(
             "{how}static compaction at {:.0} kPa, unload/reload towards e = {}{} ({} of {} cycles)",
@@ -203,6 +277,12 @@ impl Stage for Compact {
     }
 
     fn progress(&self, st: &CompactState, _rig: &Rig) -> f64 {
+        if self.mu_factor < 1.0 {
+            // Rungs down to the floor.
+            let start = self.mu_prep.unwrap_or(st.mu).max(MU_FLOOR);
+            let rungs = (MU_FLOOR / start).ln() / self.mu_factor.ln();
+            return (st.lowered as f64 / (rungs + 1.0)).min(1.0);
+        }
         st.cycles as f64 / (self.max_cycles as f64 + 1.0)
     }
 }

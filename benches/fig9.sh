@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The paper's Fig. 9 pair: Ottawa Rounded compacted at CSR 0.05 and Daytona
+# Beach compacted at CSR 0.16 (the default preset), each with every seed,
+# two at a time. Copies seed 1's stress path and R_u figures to
+# figures/fig9/ and prints, per run, the void ratio cycling began at, the
+# cycles to liquefaction, and R_u at the end of each cycle.
+# usage: benches/fig9.sh [OUT_DIR] [SEEDS]
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+out=${1:-/tmp/grainlab-fig9}; seeds=${2:-"1 2 3 4 5"}
+(cd "$here" && cargo build --release --quiet)
+bin=$here/target/release/grainlab
+mkdir -p "$out/presets" "$here/figures/fig9"
+jobs=()
+t0=$(date +%s)
+for p in ottawa_rounded_cyclic daytona_beach_cyclic; do
+  for s in $seeds; do
+    sed -e "s/^seed = .*/seed = $s/" "$here/presets/$p.toml" > "$out/presets/${p}_$s.toml"
+    jobs+=("${p}_$s")
+  done
+done
+printf '%s\n' "${jobs[@]}" | xargs -P 2 -I{} sh -c "'$bin' run '$out/presets/{}.toml' --out '$out/{}' --quiet --library '$here/shape_library' || echo 'FAILED {}'"
+echo "$(( $(date +%s) - t0 )) s for ${#jobs[@]} runs, two at a time"
+first=${seeds%% *}
+for p in ottawa_rounded_cyclic daytona_beach_cyclic; do
+  cp "$out/${p}_$first/stress_path.svg" "$here/figures/fig9/${p}_stress_path.svg"
+  cp "$out/${p}_$first/ru_gamma.svg" "$here/figures/fig9/${p}_ru_gamma.svg"
+done
+python3 - "$out" "$seeds" <<'PY'
+import csv, json, sys
+out, seeds = sys.argv[1], sys.argv[2].split()
+print("| preset | seed | e at cycling (box / interior) | N | criterion | R_u at the end of cycles 1, 2, 3, … |")
+print("|---|---|---|---|---|---|")
+for p in ["ottawa_rounded_cyclic", "daytona_beach_cyclic"]:
+    for s in seeds:
+        d = f"{out}/{p}_{s}"
+        j = json.load(open(f"{d}/summary.json"))
+        rows = [r for r in csv.DictReader(open(f"{d}/history.csv")) if r["stage"] == "cyclic"]
+        ends, k = [], 1
+        for a, b in zip(rows, rows[1:]):
+            if float(a["cycle"]) < k <= float(b["cycle"]):
+                ends.append(f"{float(b['R_u']):.2f}")
+                k += 1
+        liq = j.get("liquefaction") or {}
+        n = liq.get("cycles")
+        print(f"| {p} | {s} | {j['stages'][-2]['e']:.4f} / {j['stages'][-2]['e_interior']:.4f} | "
+              f"{'-' if n is None else f'{n:.2f}'} | {liq.get('criterion', '-')} | {' '.join(ends[:12])}{' …' if len(ends) > 12 else ''} |")
+PY
