@@ -293,8 +293,14 @@ impl Preset {
 
     /// The compaction stage of a compaction preparation.
     fn compact(&self, c: &ConsolidationSpec) -> Compact {
-        let d = Compact::default();
-        let (target_e, unload, max_cycles, mu_prep, mu_factor, measure) = match self.preparation {
+        let servo = Compact {
+            p0: c.p0,
+            tolerance: c.tolerance,
+            ubf: c.ubf,
+            max_speed: c.max_speed,
+            ..Compact::default()
+        };
+        match self.preparation {
             PreparationSpec::Compaction {
                 target_void_ratio,
                 unload,
@@ -303,35 +309,16 @@ impl Preset {
                 mu_factor,
                 target_measure,
                 ..
-            } => (
-                target_void_ratio,
+            } => Compact {
+                target_e: target_void_ratio,
                 unload,
                 max_cycles,
                 mu_prep,
                 mu_factor,
-                target_measure,
-            ),
-            _ => (
-                d.target_e,
-                d.unload,
-                d.max_cycles,
-                d.mu_prep,
-                d.mu_factor,
-                d.measure,
-            ),
-        };
-        Compact {
-            p0: c.p0,
-            target_e,
-            unload,
-            max_cycles,
-            tolerance: c.tolerance,
-            ubf: c.ubf,
-            max_speed: c.max_speed,
-            mu_prep,
-            mu_factor,
-            measure,
-            ..d
+                measure: target_measure,
+                ..servo
+            },
+            _ => servo,
         }
     }
 
