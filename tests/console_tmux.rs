@@ -117,11 +117,10 @@ fn teaching_opens_paused_and_says_what_comes_next() {
     );
     assert!(s.contains("step 0 "), "nothing ran while paused:\n{s}");
     t.keys(&["Space"]);
-    let s = t.wait_for("WAITING");
-    assert!(
-        s.contains("next increment: servo walls from 10 to 20 kPa"),
-        "{s}"
-    );
+    t.wait_for("WAITING");
+    // The plan line can reach the screen a frame after the pause: wait for
+    // it rather than read the first waiting frame.
+    t.wait_for("next increment: servo walls from 10 to 20 kPa");
     t.keys(&["i"]);
     t.wait_for("next increment: target 20 kPa");
     t.keys(&["q"]);
