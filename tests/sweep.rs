@@ -128,3 +128,41 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
     );
     assert_eq!(crr.lines().count(), 2, "one curve: {crr}");
 }
+
+#[test]
+fn a_shared_preparation_gives_the_numbers_of_a_separate_run() {
+    let d = dir("branch");
+    let sweep = d.join("sweep.toml");
+    std::fs::write(&sweep, SWEEP.replace("seeds = 2", "seeds = [3]")).unwrap();
+    let out = d.join("out");
+    grainlab(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--jobs",
+        "1",
+    ]);
+    for key in [
+        "circles_compaction_csr0.050_seed3",
+        "circles_compaction_csr0.300_seed3",
+    ] {
+        let job = out.join(key);
+        let alone = d.join(format!("alone_{key}"));
+        grainlab(&[
+            "run",
+            job.join("preset.toml").to_str().unwrap(),
+            "--out",
+            alone.to_str().unwrap(),
+            "--quiet",
+        ]);
+        for f in ["history.csv", "final_packing.csv"] {
+            let a = std::fs::read_to_string(job.join(f)).unwrap();
+            let b = std::fs::read_to_string(alone.join(f)).unwrap();
+            assert!(
+                a == b,
+                "{key}/{f}: the sweep's branch of the shared sample differs from a separate run"
+            );
+        }
+    }
+}

@@ -498,6 +498,41 @@ impl Run {
         };
     }
 
+    /// A copy of this run between stages, with the stages still to come
+    /// replaced by `rest`: everything done so far (the sample, its history
+    /// and events, the random state) is shared, so a branch runs exactly as
+    /// a run of the same stages from the start would, bit for bit. One
+    /// sample prepared once, then sheared at several CSRs.
+    pub fn branch(&self, rest: Vec<StageSpec>) -> Result<Run, InputError> {
+        if self.d.clock.started {
+            return Err(InputError::range(
+                "branch",
+                format!(
+                    "inside stage {} ({})",
+                    self.d.current + 1,
+                    self.stage_name()
+                ),
+                "must be between stages",
+            ));
+        }
+        let done = self.d.current.min(self.d.stages.len());
+        for (k, s) in rest.iter().enumerate() {
+            s.validate(&format!("stage {} ({})", done + k + 1, s.name()))?;
+        }
+        let mut d = self.d.clone();
+        d.stages.truncate(done);
+        d.stages.extend(rest);
+        d.state = d.stages.get(done).map(StageSpec::fresh_state);
+        Ok(Run {
+            rig: Rig {
+                sim: self.rig.sim.fork()?,
+                material: self.rig.material.clone(),
+                d: self.rig.d.clone(),
+            },
+            d,
+        })
+    }
+
     /// A checkpoint of the whole run.
     pub fn checkpoint(&self) -> RunCheckpoint {
         RunCheckpoint {

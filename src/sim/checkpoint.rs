@@ -1,6 +1,7 @@
 //! Checkpoints: everything needed to continue a simulation exactly where
 //! it stopped (restoring and stepping gives the same bits as never
-//! stopping).
+//! stopping), and forks: an in-memory copy that also keeps the last step's
+//! contact forces, so that it measures as the original does.
 
 use super::*;
 
@@ -47,6 +48,36 @@ impl Simulation {
                 radius: self.disks.radius[i],
             })
             .collect()
+    }
+
+    /// An independent copy in memory, last step's contact forces included
+    /// (a restored checkpoint recomputes them at its first step): stepping
+    /// both gives the same bits.
+    pub fn fork(&self) -> Result<Simulation, InputError> {
+        Ok(Simulation {
+            params: self.params,
+            grains: self.grains.clone(),
+            disks: self.disks.clone(),
+            walls: self.walls.clone(),
+            contacts: self.contacts.clone(),
+            broad: self.broad.clone(),
+            fresh_pairs: self.fresh_pairs.clone(),
+            fresh_walls: self.fresh_walls.clone(),
+            wall_build_pos: self.wall_build_pos,
+            skin: self.skin,
+            max_disp2: self.max_disp2,
+            step: self.step,
+            time: self.time,
+            dt: self.dt,
+            dt_limiter: self.dt_limiter,
+            stepper: self.stepper.clone(),
+            guard: self.guard,
+            kinematic_list: self.kinematic_list.clone(),
+            team: super::blocks::team(self.contacts.blocks())?,
+            timers: StageTimers::default(),
+            rebuilds: self.rebuilds,
+            rebuilt: self.rebuilt,
+        })
     }
 
     /// A checkpoint of the whole state.
