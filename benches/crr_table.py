@@ -1,4 +1,5 @@
 """CRR at N = 15 per material and preparation from a sweep's crr.csv, beside
+the same samples' undrained compression peak and phase transformation and
 the material's mean angularity factor AF (from `grainlab shapes list
 --json`), and Spearman's rank correlation of CRR with AF per preparation.
 usage: crr_table.py SWEEP_DIR [GRAINLAB_BINARY]"""
@@ -35,17 +36,18 @@ def spearman(x, y):
     return cov / (sum((a - mx) ** 2 for a in rx) * sum((b - my) ** 2 for b in ry)) ** 0.5
 
 
-print("| preparation | material | AF % | points | CRR(N=15) | 95 % interval |")
-print("|---|---|---|---|---|---|")
+print("| preparation | material | AF % | points | CRR(N=15) | 95 % interval | undrained peak q/p0' | PT p'/p0' |")
+print("|---|---|---|---|---|---|---|---|")
 for prep in ["pluviation", "compaction"]:
     xs, ys = [], []
     for r in sorted((r for r in rows if r["preparation"] == prep), key=lambda r: af.get(r["material"], 0)):
         a = af.get(r["material"], float("nan"))
+        und = f"{float(r['peak_q_p0']):.3f} | {float(r['pt_p_p0']):.3f}" if r.get("peak_q_p0") else "| "
         if r["CRR15"]:
             xs.append(a)
             ys.append(float(r["CRR15"]))
-            print(f"| {prep} | {r['material']} | {a:.1f} | {r['points']} | {float(r['CRR15']):.3f} | {float(r['CRR15_lo']):.3f}–{float(r['CRR15_hi']):.3f} |")
+            print(f"| {prep} | {r['material']} | {a:.1f} | {r['points']} | {float(r['CRR15']):.3f} | {float(r['CRR15_lo']):.3f}–{float(r['CRR15_hi']):.3f} | {und} |")
         else:
-            print(f"| {prep} | {r['material']} | {a:.1f} | {r['points']} | no fit (fewer than two distinct N) | |")
+            print(f"| {prep} | {r['material']} | {a:.1f} | {r['points']} | no fit (fewer than two distinct N) | | {und} |")
     if len(xs) >= 3:
         print(f"\n{prep}: Spearman rank correlation of CRR(N=15) with AF = {spearman(xs, ys):+.2f} over {len(xs)} materials\n")

@@ -54,20 +54,22 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
         "2",
     ]);
     assert!(
-        first.contains("ran 4 jobs") && first.contains("skipped 0"),
+        first.contains("ran 6 jobs") && first.contains("skipped 0"),
         "{first}"
     );
     for entry in std::fs::read_dir(&whole).unwrap() {
         let p = entry.unwrap().path();
         if p.is_dir() {
-            for f in [
-                "summary.json",
-                "history.csv",
-                "preset.toml",
-                "stress_path.svg",
-            ] {
+            for f in ["summary.json", "history.csv", "preset.toml"] {
                 assert!(p.join(f).exists(), "{} lacks {f}", p.display());
             }
+            let cyclic = p.to_string_lossy().contains("_csr");
+            assert_eq!(
+                p.join("stress_path.svg").exists(),
+                cyclic,
+                "{}",
+                p.display()
+            );
         }
     }
     let again = grainlab(&[
@@ -77,7 +79,7 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
         whole.to_str().unwrap(),
     ]);
     assert!(
-        again.contains("ran 0 jobs") && again.contains("skipped 4"),
+        again.contains("ran 0 jobs") && again.contains("skipped 6"),
         "a rerun recomputes nothing: {again}"
     );
 
@@ -99,7 +101,7 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
         "2/2",
     ]);
     let merged = grainlab(&["sweep", "merge", s1.to_str().unwrap(), s2.to_str().unwrap()]);
-    assert!(merged.contains("merged 4 runs"), "{merged}");
+    assert!(merged.contains("merged 6 runs"), "{merged}");
     let a = std::fs::read_to_string(whole.join("csr_n.csv")).unwrap();
     let b = std::fs::read_to_string(s1.join("csr_n.csv")).unwrap();
     assert_eq!(a, b, "shard + merge equals the unsharded sweep");
@@ -123,10 +125,39 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
     }
     let crr = std::fs::read_to_string(whole.join("crr.csv")).unwrap();
     assert!(
-        crr.starts_with("material,preparation,points,a,b,CRR15"),
+        crr.starts_with("material,preparation,points,a,b,CRR15,CRR15_lo,CRR15_hi,undrained_tests,peak_q_p0,pt_p_p0"),
         "{crr}"
     );
     assert_eq!(crr.lines().count(), 2, "one curve: {crr}");
+    let curve: Vec<&str> = crr.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(curve[8], "2", "both samples sheared undrained: {crr}");
+    let undrained = std::fs::read_to_string(whole.join("undrained.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = undrained
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 2, "one undrained test per sample: {undrained}");
+    let mut peaks = Vec::new();
+    for r in &rows {
+        assert_eq!((r[2], r[9]), ("compression", "finished"), "{undrained}");
+        let (peak, pt, end): (f64, f64, f64) = (
+            r[5].parse().unwrap(),
+            r[7].parse().unwrap(),
+            r[8].parse().unwrap(),
+        );
+        assert!(
+            peak > 0.0 && peak >= end && pt > 0.0 && pt <= 1.0 + 1e-9,
+            "{undrained}"
+        );
+        peaks.push(peak);
+    }
+    let mean = (peaks[0] + peaks[1]) / 2.0;
+    let reported: f64 = curve[9].parse().unwrap();
+    assert!(
+        (reported - mean).abs() < 1e-4,
+        "crr.csv gives the mean peak: {crr}"
+    );
 }
 
 #[test]
@@ -165,4 +196,26 @@ fn a_shared_preparation_gives_the_numbers_of_a_separate_run() {
             );
         }
     }
+}
+
+#[test]
+fn an_unknown_preparation_is_refused_by_name() {
+    let d = dir("badprep");
+    let sweep = d.join("sweep.toml");
+    std::fs::write(
+        &sweep,
+        SWEEP.replace("[\"compaction\"]", "[\"compaction\", \"tamping\"]"),
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_grainlab"))
+        .args(["sweep", sweep.to_str().unwrap(), "--out"])
+        .arg(d.join("out"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("`tamping` is not pluviation, compaction or compaction_cycles"),
+        "{err}"
+    );
 }

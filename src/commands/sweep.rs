@@ -12,7 +12,7 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
             .map_err(|e| Fail::Run(format!("{}: {e}", dirs[0].display())))?;
         println!(
             "merged {} runs into {}",
-            outcomes.len(),
+            outcomes.cyclic.len() + outcomes.undrained.len(),
             dirs[0].join("csr_n.csv").display()
         );
         return Ok(());

@@ -320,7 +320,30 @@ impl PreparationSpec {
                 mu_factor: mu_factor(),
                 target_measure: Measure::Box,
             }),
+            // The paper's compaction: unload/reload cycles at fixed friction.
+            "compaction_cycles" => Some(PreparationSpec::Compaction {
+                initial_void_ratio: initial_void_ratio(),
+                target_void_ratio: target_void_ratio(),
+                unload: unload(),
+                max_cycles: max_cycles(),
+                mu_prep: None,
+                mu_factor: 1.0,
+                target_measure: Measure::Box,
+            }),
             _ => None,
+        }
+    }
+
+    /// The preparation's sweep label: `compaction_cycles` for compaction
+    /// by the paper's cycles alone (fixed friction), else [`Self::name`].
+    pub fn label(&self) -> &'static str {
+        match self {
+            PreparationSpec::Compaction {
+                mu_prep: None,
+                mu_factor,
+                ..
+            } if *mu_factor == 1.0 => "compaction_cycles",
+            _ => self.name(),
         }
     }
 

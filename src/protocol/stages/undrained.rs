@@ -26,6 +26,16 @@ pub enum Direction {
     Extension,
 }
 
+impl Direction {
+    /// `compression` or `extension`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Direction::Compression => "compression",
+            Direction::Extension => "extension",
+        }
+    }
+}
+
 /// The undrained monotonic stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

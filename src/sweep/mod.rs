@@ -1,0 +1,222 @@
+//! CSR–N sweeps: materials × preparations × seeds, each sample sheared
+//! cyclically at every CSR and monotonically undrained, each job a complete
+//! run in its own directory. This module owns the sweep file and its jobs;
+//! `run` prepares each sample once and runs its jobs on branches of it;
+//! `results` turns job directories into `csr_n.csv`, the per-CSR summary,
+//! CRR with its interval, the undrained strength beside each curve, and
+//! the CSR–N figures.
+
+mod results;
+mod run;
+
+pub use results::{
+    collect, crr_csv, summary_csv, write_results, Outcome, Results, UndrainedOutcome,
+};
+pub use run::{by_sample, run, run_sample};
+
+use crate::error::InputError;
+use crate::io::preset::{OutputSpec, PreparationSpec, Preset, SampleSpec};
+use crate::math::Real;
+use crate::protocol::stages::cyclic::Cyclic;
+use crate::protocol::stages::undrained::{Direction, Undrained};
+use crate::protocol::StageSpec;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// A sweep file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Title.
+    pub name: String,
+    /// Material keys.
+    pub materials: Vec<String>,
+    /// `pluviation`, `compaction` (the friction ladder, our default) and/or
+    /// `compaction_cycles` (the paper's unload/reload cycles alone).
+    pub preparations: Vec<String>,
+    /// Cyclic stress ratios.
+    pub csr: Vec<Real>,
+    /// Seeds: a count `N` (seeds 1 to N) or a list.
+    #[serde(deserialize_with = "seeds")]
+    pub seeds: Vec<u64>,
+    /// Cycle limit of each test. Default 30.
+    #[serde(default = "thirty")]
+    pub max_cycles: Real,
+    /// Sample size (m). Default 5 mm.
+    #[serde(default = "five_mm")]
+    pub size: Real,
+    /// Undrained monotonic shear of every sample to γ = 15 %, in these
+    /// directions: its peak and phase transformation are reported beside
+    /// the CSR–N curves. Default `["compression"]`; `[]` for none.
+    #[serde(default = "compression")]
+    pub undrained: Vec<Direction>,
+}
+
+fn compression() -> Vec<Direction> {
+    vec![Direction::Compression]
+}
+
+/// `seeds = N` (1 to N) or `seeds = [..]`.
+fn seeds<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<u64>, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Seeds {
+        Count(u64),
+        List(Vec<u64>),
+    }
+    match Seeds::deserialize(d).map_err(|_| {
+        serde::de::Error::custom("seeds: expected a count (seeds 1 to N) or a list of seeds")
+    })? {
+        Seeds::Count(n) => Ok((1..=n).collect()),
+        Seeds::List(v) => Ok(v),
+    }
+}
+
+fn thirty() -> Real {
+    30.0
+}
+fn five_mm() -> Real {
+    5e-3
+}
+
+/// One job of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Job {
+    /// Directory name.
+    pub key: String,
+    /// The run.
+    pub preset: Preset,
+    /// Material key.
+    pub material: String,
+    /// Preparation.
+    pub preparation: String,
+    /// Seed.
+    pub seed: u64,
+    /// What the prepared sample is sheared by.
+    pub test: Test,
+}
+
+/// The test a job runs on its prepared sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Test {
+    /// Undrained cyclic shear at this CSR.
+    Cyclic(Real),
+    /// Undrained monotonic shear.
+    Undrained(Direction),
+}
+
+impl SweepSpec {
+    /// Reads and checks a sweep file.
+    pub fn read(path: &Path) -> Result<SweepSpec, InputError> {
+        let text = std::fs::read_to_string(path).map_err(|e| InputError::File {
+            path: path.to_path_buf(),
+            line: None,
+            message: format!("cannot read: {e}"),
+        })?;
+        let s: SweepSpec = toml::from_str(&text).map_err(|e| InputError::toml(path, &text, &e))?;
+        let bad = |m: String| InputError::File {
+            path: path.to_path_buf(),
+            line: None,
+            message: m,
+        };
+        if s.materials.is_empty()
+            || s.preparations.is_empty()
+            || s.csr.is_empty()
+            || s.seeds.is_empty()
+        {
+            return Err(bad(
+                "materials, preparations, csr and seeds must each list at least one value".into(),
+            ));
+        }
+        for p in &s.preparations {
+            if PreparationSpec::named(p).is_none() {
+                return Err(bad(format!(
+                    "preparations: `{p}` is not pluviation, compaction or compaction_cycles"
+                )));
+            }
+        }
+        for j in s.jobs() {
+            j.preset
+                .check()
+                .map_err(|e| bad(format!("job {}: {e}", j.key)))?;
+        }
+        Ok(s)
+    }
+
+    /// Every job, in a fixed order: per material and preparation, per
+    /// seed, the CSRs and then the undrained tests (so that one sample's
+    /// jobs sit together).
+    pub fn jobs(&self) -> Vec<Job> {
+        let mut out = Vec::new();
+        for m in &self.materials {
+            for p in &self.preparations {
+                for &seed in &self.seeds {
+                    let tests = self.csr.iter().map(|&c| Test::Cyclic(c));
+                    for test in tests.chain(self.undrained.iter().map(|&d| Test::Undrained(d))) {
+                        out.push(self.job(m, p, seed, test));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn job(&self, material: &str, preparation: &str, seed: u64, test: Test) -> Job {
+        let (key, stage) = match test {
+            Test::Cyclic(csr) => (
+                format!("{material}_{preparation}_csr{csr:.3}_seed{seed}"),
+                StageSpec::Cyclic(Cyclic {
+                    csr,
+                    max_cycles: self.max_cycles,
+                    ..Cyclic::default()
+                }),
+            ),
+            Test::Undrained(direction) => (
+                format!(
+                    "{material}_{preparation}_undrained_{}_seed{seed}",
+                    direction.name()
+                ),
+                StageSpec::Undrained(Undrained {
+                    direction,
+                    ..Undrained::default()
+                }),
+            ),
+        };
+        let sample = SampleSpec {
+            material: material.to_string(),
+            width: self.size,
+            height: self.size,
+            ..SampleSpec::default()
+        };
+        let prep =
+            PreparationSpec::named(preparation).expect("sweep files name known preparations");
+        let preset = Preset::new(
+            key.clone(),
+            seed,
+            sample,
+            prep,
+            vec![stage],
+            OutputSpec {
+                record_every: 200,
+                svg: false,
+                vtk: false,
+            },
+        );
+        Job {
+            key,
+            preset,
+            material: material.to_string(),
+            preparation: preparation.to_string(),
+            seed,
+            test,
+        }
+    }
+}
+
+/// Whether a job's directory holds a finished run.
+pub fn finished(dir: &Path) -> bool {
+    std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|v| v["status"] == "finished")
+}

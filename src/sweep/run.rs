@@ -1,0 +1,135 @@
+//! Running a sweep: each sample prepared once, its jobs run on branches
+//! of it, samples in parallel.
+
+use super::{finished, Job, SweepSpec};
+use crate::io::run_dir::{self, Extras, RunLabel};
+use crate::protocol::{Run, Status};
+use std::path::Path;
+
+/// The jobs that shear one prepared sample: those of the same material,
+/// preparation and seed, in the sweep's order.
+pub fn by_sample(jobs: Vec<Job>) -> Vec<Vec<Job>> {
+    let mut out: Vec<Vec<Job>> = Vec::new();
+    for j in jobs {
+        let same = |g: &&mut Vec<Job>| {
+            let f = &g[0];
+            (&f.material, &f.preparation, f.seed) == (&j.material, &j.preparation, j.seed)
+        };
+        match out.iter_mut().find(|g| same(g)) {
+            Some(g) => g.push(j),
+            None => out.push(vec![j]),
+        }
+    }
+    out
+}
+
+/// Prepares the jobs' common sample once, then runs each job's own stages
+/// on a branch of it ([`crate::protocol::Run::branch`]: the same numbers,
+/// bit for bit, as preparing it again for every job), each into
+/// `out/<key>` as a complete run directory. Returns how many failed.
+pub fn run_sample(jobs: &[&Job], out: &Path, library: &Path) -> usize {
+    let Some(first) = jobs.first() else {
+        return 0;
+    };
+    let t0 = std::time::Instant::now();
+    let mut prep = match first.preset.build(library, Path::new(".")) {
+        Ok(r) => r,
+        Err(_) => return jobs.len(),
+    };
+    // The stages the jobs differ in are their presets' own, at the end.
+    let at = prep.stages().len() - first.preset.stages.len();
+    let mut prepared: Result<(), String> = Ok(());
+    while prep.current() < at && prepared.is_ok() {
+        prepared = match prep.advance_stage() {
+            Ok(Status::WaitingForIncrement) => Err("waiting for a load increment by hand".into()),
+            Ok(_) => Ok(()),
+            Err(e) => Err(e.to_string()),
+        };
+    }
+    let prep_s = t0.elapsed().as_secs_f64();
+    if let Err(e) = prepared {
+        // Every job failed with its sample: each directory says so.
+        for job in jobs {
+            let _ = write_job(
+                job,
+                &out.join(&job.key),
+                &prep,
+                &format!("failed: {e}"),
+                prep_s,
+            );
+        }
+        return jobs.len();
+    }
+    let mut failed = 0;
+    for job in jobs {
+        let t1 = std::time::Instant::now();
+        let dir = out.join(&job.key);
+        let (status, run) = match prep.branch(job.preset.stages.clone()) {
+            Err(e) => (format!("failed: {e}"), None),
+            Ok(mut run) => match run.run_to_end() {
+                Ok(_) => ("finished".to_string(), Some(run)),
+                Err(e) => (format!("failed: {e}"), Some(run)),
+            },
+        };
+        let wall_s = prep_s + t1.elapsed().as_secs_f64();
+        let written = write_job(job, &dir, run.as_ref().unwrap_or(&prep), &status, wall_s);
+        if status != "finished" || written.is_err() {
+            failed += 1;
+        }
+    }
+    failed
+}
+
+/// Writes one job's run directory.
+fn write_job(job: &Job, dir: &Path, run: &Run, status: &str, wall_s: f64) -> Result<(), String> {
+    let preset_text = toml::to_string(&job.preset).map_err(|e| e.to_string())?;
+    let label = RunLabel {
+        name: &job.key,
+        preset_path: &job.key,
+        seed: job.seed,
+        status,
+        wall_s,
+    };
+    let extras = Extras {
+        preset_text: Some(&preset_text),
+        ..Extras::of(&job.preset.output)
+    };
+    run_dir::write(dir, run, label, extras)
+}
+
+/// Runs the sweep's jobs into `out`, one prepared sample (all its CSRs) at
+/// a time on each of `jobs` threads. `shard` = (k, n) takes the samples
+/// with index ≡ k−1 mod n, so no sample is prepared in two shards. Returns
+/// (run, skipped, failed) in jobs.
+pub fn run(
+    spec: &SweepSpec,
+    out: &Path,
+    library: &Path,
+    shard: (usize, usize),
+    jobs: usize,
+) -> (usize, usize, usize) {
+    use rayon::prelude::*;
+    let mine: Vec<Vec<Job>> = by_sample(spec.jobs())
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| i % shard.1 == shard.0 - 1)
+        .map(|(_, g)| g)
+        .collect();
+    let todo: Vec<Vec<&Job>> = mine
+        .iter()
+        .map(|g| g.iter().filter(|j| !finished(&out.join(&j.key))).collect())
+        .collect();
+    let ran: usize = todo.iter().map(Vec::len).sum();
+    let skipped = mine.iter().map(Vec::len).sum::<usize>() - ran;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .expect("a thread pool");
+    let failed = pool.install(|| {
+        todo.par_iter()
+            .filter(|g| !g.is_empty())
+            .map(|g| run_sample(g, out, library))
+            .sum()
+    });
+    (ran, skipped, failed)
+}
