@@ -51,3 +51,16 @@ for prep in ["pluviation", "compaction"]:
             print(f"| {prep} | {r['material']} | {a:.1f} | {r['points']} | no fit (fewer than two distinct N) | | {und} |")
     if len(xs) >= 3:
         print(f"\n{prep}: Spearman rank correlation of CRR(N=15) with AF = {spearman(xs, ys):+.2f} over {len(xs)} materials\n")
+
+# The undrained tests per seed: bimodal states hide in a mean.
+und = list(csv.DictReader(open(f"{out}/undrained.csv"))) if __import__("os").path.exists(f"{out}/undrained.csv") else []
+if und:
+    print("| material | preparation | peak q/p0', per seed | PT p'/p0', per seed |")
+    print("|---|---|---|---|")
+    for prep in ["pluviation", "compaction", "compaction_cycles"]:
+        for m in sorted({u["material"] for u in und}, key=lambda m: af.get(m, 0)):
+            r = sorted((u for u in und if u["material"] == m and u["preparation"] == prep and u["direction"] == "compression"), key=lambda u: int(u["seed"]))
+            if r:
+                peak = " ".join(f"{float(u['peak_q_p0']):.2f}" for u in r)
+                pt = " ".join(f"{float(u['pt_p_p0']):.2f}" for u in r)
+                print(f"| {m} | {prep} | {peak} | {pt} |")
