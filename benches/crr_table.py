@@ -38,7 +38,7 @@ def spearman(x, y):
 
 print("| preparation | material | AF % | points | CRR(N=15) | 95 % interval | undrained peak q/p0' | PT p'/p0' |")
 print("|---|---|---|---|---|---|---|---|")
-for prep in ["pluviation", "compaction"]:
+for prep in ["pluviation", "compaction", "compaction_cycles"]:
     xs, ys = [], []
     for r in sorted((r for r in rows if r["preparation"] == prep), key=lambda r: af.get(r["material"], 0)):
         a = af.get(r["material"], float("nan"))
