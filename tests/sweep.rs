@@ -29,7 +29,12 @@ fn grainlab(args: &[&str]) -> String {
         "{args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    String::from_utf8_lossy(&out.stdout).into_owned()
+    // Progress goes to stderr, the closing line to stdout: both are read.
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stderr),
+        String::from_utf8_lossy(&out.stdout)
+    )
 }
 
 fn dir(tag: &str) -> PathBuf {
@@ -55,6 +60,23 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
     ]);
     assert!(
         first.contains("ran 6 jobs") && first.contains("skipped 0"),
+        "{first}"
+    );
+    // One progress line per job, counted out of the total, with its outcome.
+    assert!(first.contains("6 jobs to run"), "{first}");
+    for k in 1..=6 {
+        assert!(
+            first.contains(&format!("[{k}/6] ")),
+            "progress {k}/6: {first}"
+        );
+    }
+    assert!(
+        first.contains("circles_compaction_undrained_compression_seed1: undrained peak q/p0' = "),
+        "{first}"
+    );
+    assert!(
+        first.contains("circles_compaction_csr0.300_seed1: liquefied at N = ")
+            || first.contains("circles_compaction_csr0.300_seed1: no liquefaction in "),
         "{first}"
     );
     for entry in std::fs::read_dir(&whole).unwrap() {

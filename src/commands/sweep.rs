@@ -31,7 +31,26 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let t0 = std::time::Instant::now();
-    let (ran, skipped, failed) = sweep::run(&spec, &out, &lib, (shard.k, shard.n), jobs);
+    let todo = sweep::pending(&spec, &out, (shard.k, shard.n));
+    eprintln!(
+        "{}: {todo} jobs to run into {}, {jobs} at a time",
+        spec.name,
+        out.display()
+    );
+    let count = std::sync::atomic::AtomicUsize::new(0);
+    let progress = |job: &sweep::Job, outcome: &str| {
+        let k = count.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        let elapsed = t0.elapsed().as_secs_f64();
+        // Jobs differ in length, so the estimate is the mean so far.
+        let eta = elapsed / k as f64 * todo.saturating_sub(k) as f64;
+        eprintln!(
+            "[{k}/{todo}] {}: {outcome} ({} elapsed, about {} left)",
+            job.key,
+            minutes(elapsed),
+            minutes(eta)
+        );
+    };
+    let (ran, skipped, failed) = sweep::run(&spec, &out, &lib, (shard.k, shard.n), jobs, &progress);
     let outcomes = sweep::collect(std::slice::from_ref(&out));
     sweep::write_results(&outcomes, &out)
         .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))?;
@@ -47,4 +66,13 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
         )));
     }
     Ok(())
+}
+
+/// Seconds as `42 s` or `3.5 min`.
+fn minutes(s: f64) -> String {
+    if s < 90.0 {
+        format!("{s:.0} s")
+    } else {
+        format!("{:.1} min", s / 60.0)
+    }
 }

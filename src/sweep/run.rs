@@ -3,7 +3,7 @@
 
 use super::{finished, Job, SweepSpec};
 use crate::io::run_dir::{self, Extras, RunLabel};
-use crate::protocol::{Run, Status};
+use crate::protocol::{Criterion, Run, Status};
 use std::path::Path;
 
 /// The jobs that shear one prepared sample: those of the same material,
@@ -26,15 +26,21 @@ pub fn by_sample(jobs: Vec<Job>) -> Vec<Vec<Job>> {
 /// Prepares the jobs' common sample once, then runs each job's own stages
 /// on a branch of it ([`crate::protocol::Run::branch`]: the same numbers,
 /// bit for bit, as preparing it again for every job), each into
-/// `out/<key>` as a complete run directory. Returns how many failed.
-pub fn run_sample(jobs: &[&Job], out: &Path, library: &Path) -> usize {
+/// `out/<key>` as a complete run directory, and tells `done` each job's
+/// outcome as it ends ([`outcome`]). Returns how many failed.
+pub fn run_sample(jobs: &[&Job], out: &Path, library: &Path, done: &Done<'_>) -> usize {
     let Some(first) = jobs.first() else {
         return 0;
     };
     let t0 = std::time::Instant::now();
     let mut prep = match first.preset.build(library, Path::new(".")) {
         Ok(r) => r,
-        Err(_) => return jobs.len(),
+        Err(e) => {
+            for job in jobs {
+                done(job, &format!("failed: {e}"));
+            }
+            return jobs.len();
+        }
     };
     // The stages the jobs differ in are their presets' own, at the end.
     let at = prep.stages().len() - first.preset.stages.len();
@@ -49,14 +55,10 @@ pub fn run_sample(jobs: &[&Job], out: &Path, library: &Path) -> usize {
     let prep_s = t0.elapsed().as_secs_f64();
     if let Err(e) = prepared {
         // Every job failed with its sample: each directory says so.
+        let status = format!("failed: {e}");
         for job in jobs {
-            let _ = write_job(
-                job,
-                &out.join(&job.key),
-                &prep,
-                &format!("failed: {e}"),
-                prep_s,
-            );
+            let _ = write_job(job, &out.join(&job.key), &prep, &status, prep_s);
+            done(job, &status);
         }
         return jobs.len();
     }
@@ -72,12 +74,42 @@ pub fn run_sample(jobs: &[&Job], out: &Path, library: &Path) -> usize {
             },
         };
         let wall_s = prep_s + t1.elapsed().as_secs_f64();
-        let written = write_job(job, &dir, run.as_ref().unwrap_or(&prep), &status, wall_s);
+        let run = run.as_ref().unwrap_or(&prep);
+        let written = write_job(job, &dir, run, &status, wall_s);
         if status != "finished" || written.is_err() {
             failed += 1;
         }
+        match written {
+            Ok(()) => done(job, &outcome(run, &status)),
+            Err(e) => done(job, &format!("not written: {e}")),
+        }
     }
     failed
+}
+
+/// What a sweep reports each job's end to: the job and its outcome.
+pub type Done<'a> = dyn Fn(&Job, &str) + Sync + 'a;
+
+/// A job's outcome in a few words: liquefied or not and when, the
+/// undrained peak and phase transformation, or the failure.
+pub fn outcome(run: &Run, status: &str) -> String {
+    if status != "finished" {
+        return status.to_string();
+    }
+    if let Some(l) = run.liquefaction() {
+        return match l.criterion {
+            Criterion::NotLiquefied => format!("no liquefaction in {} cycles", l.cycles),
+            c => format!("liquefied at N = {} by {}", l.cycles, c.name()),
+        };
+    }
+    if let Some(u) = run.undrained() {
+        return format!(
+            "undrained peak q/p0' = {:.3}, phase transformation p'/p0' = {:.3}",
+            u.peak.q.abs() / u.p0,
+            u.phase_transformation.p / u.p0
+        );
+    }
+    status.to_string()
 }
 
 /// Writes one job's run directory.
@@ -97,28 +129,43 @@ fn write_job(job: &Job, dir: &Path, run: &Run, status: &str, wall_s: f64) -> Res
     run_dir::write(dir, run, label, extras)
 }
 
+/// The shard's samples, each with its jobs not yet finished in `out`.
+fn todo<'a>(mine: &'a [Vec<Job>], out: &Path) -> Vec<Vec<&'a Job>> {
+    mine.iter()
+        .map(|g| g.iter().filter(|j| !finished(&out.join(&j.key))).collect())
+        .collect()
+}
+
+/// The shard's samples (`shard` as in [`run`]).
+fn mine(spec: &SweepSpec, shard: (usize, usize)) -> Vec<Vec<Job>> {
+    by_sample(spec.jobs())
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| i % shard.1 == shard.0 - 1)
+        .map(|(_, g)| g)
+        .collect()
+}
+
+/// How many of the shard's jobs [`run`] would run now.
+pub fn pending(spec: &SweepSpec, out: &Path, shard: (usize, usize)) -> usize {
+    todo(&mine(spec, shard), out).iter().map(Vec::len).sum()
+}
+
 /// Runs the sweep's jobs into `out`, one prepared sample (all its CSRs) at
 /// a time on each of `jobs` threads. `shard` = (k, n) takes the samples
 /// with index ≡ k−1 mod n, so no sample is prepared in two shards. Returns
-/// (run, skipped, failed) in jobs.
+/// (run, skipped, failed) in jobs; `done` hears of every job as it ends.
 pub fn run(
     spec: &SweepSpec,
     out: &Path,
     library: &Path,
     shard: (usize, usize),
     jobs: usize,
+    done: &Done<'_>,
 ) -> (usize, usize, usize) {
     use rayon::prelude::*;
-    let mine: Vec<Vec<Job>> = by_sample(spec.jobs())
-        .into_iter()
-        .enumerate()
-        .filter(|(i, _)| i % shard.1 == shard.0 - 1)
-        .map(|(_, g)| g)
-        .collect();
-    let todo: Vec<Vec<&Job>> = mine
-        .iter()
-        .map(|g| g.iter().filter(|j| !finished(&out.join(&j.key))).collect())
-        .collect();
+    let mine = mine(spec, shard);
+    let todo = todo(&mine, out);
     let ran: usize = todo.iter().map(Vec::len).sum();
     let skipped = mine.iter().map(Vec::len).sum::<usize>() - ran;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -128,7 +175,7 @@ pub fn run(
     let failed = pool.install(|| {
         todo.par_iter()
             .filter(|g| !g.is_empty())
-            .map(|g| run_sample(g, out, library))
+            .map(|g| run_sample(g, out, library, done))
             .sum()
     });
     (ran, skipped, failed)
