@@ -241,3 +241,29 @@ fn an_unknown_preparation_is_refused_by_name() {
         "{err}"
     );
 }
+
+#[test]
+fn shipped_sweeps_are_found_by_name() {
+    use grainlab::sweep::SweepSpec;
+    for (name, _) in grainlab::sweep::BUILTIN {
+        // A path that is not there falls back to the shipped sweep of its
+        // name, whatever the working directory.
+        let by_name = SweepSpec::open(&dir("byname").join(format!("{name}.toml"))).unwrap();
+        let by_path = SweepSpec::read(
+            &Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("presets")
+                .join(format!("{name}.toml")),
+        )
+        .unwrap();
+        assert_eq!(by_name, by_path, "{name}");
+    }
+    let paper = SweepSpec::open(&dir("byname").join("sweep_paper")).unwrap();
+    assert_eq!((paper.materials.len(), paper.seeds.len()), (6, 5));
+    let err = SweepSpec::open(Path::new("sweep_nonesuch"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("sweep_nonesuch") && err.contains("shipped: sweep_quick, sweep_paper"),
+        "{err}"
+    );
+}

@@ -24,7 +24,7 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
         .out
         .ok_or_else(|| Fail::Input("sweep: --out DIR is required".into()))?;
     let shard = a.shard;
-    let spec = sweep::SweepSpec::read(&file)?;
+    let spec = sweep::SweepSpec::open(&file)?;
     let lib = library::library_dir(a.library.as_deref());
     std::fs::create_dir_all(&out).map_err(|e| Fail::Input(format!("{}: {e}", out.display())))?;
     let jobs = a

@@ -21,7 +21,7 @@ use crate::protocol::stages::cyclic::Cyclic;
 use crate::protocol::stages::undrained::{Direction, Undrained};
 use crate::protocol::StageSpec;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A sweep file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -105,7 +105,45 @@ pub enum Test {
     Undrained(Direction),
 }
 
+/// The shipped sweeps, found by name from any directory.
+pub const BUILTIN: &[(&str, &str)] = &[
+    (
+        "sweep_quick",
+        include_str!("../../presets/sweep_quick.toml"),
+    ),
+    (
+        "sweep_paper",
+        include_str!("../../presets/sweep_paper.toml"),
+    ),
+    (
+        "sweep_paper_cycles",
+        include_str!("../../presets/sweep_paper_cycles.toml"),
+    ),
+];
+
 impl SweepSpec {
+    /// A sweep file, or else a shipped sweep by name (`presets/NAME.toml`
+    /// names it too), as presets are found.
+    pub fn open(arg: &Path) -> Result<SweepSpec, InputError> {
+        if arg.exists() {
+            return SweepSpec::read(arg);
+        }
+        let name = arg.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
+        match BUILTIN.iter().find(|(n, _)| *n == name) {
+            Some((n, text)) => {
+                SweepSpec::parse(text, &PathBuf::from(format!("presets/{n}.toml (built in)")))
+            }
+            None => Err(InputError::File {
+                path: arg.to_path_buf(),
+                line: None,
+                message: format!(
+                    "no such file, nor a shipped sweep (shipped: {})",
+                    BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")
+                ),
+            }),
+        }
+    }
+
     /// Reads and checks a sweep file.
     pub fn read(path: &Path) -> Result<SweepSpec, InputError> {
         let text = std::fs::read_to_string(path).map_err(|e| InputError::File {
@@ -113,7 +151,12 @@ impl SweepSpec {
             line: None,
             message: format!("cannot read: {e}"),
         })?;
-        let s: SweepSpec = toml::from_str(&text).map_err(|e| InputError::toml(path, &text, &e))?;
+        SweepSpec::parse(&text, path)
+    }
+
+    /// Parses and checks the text of a sweep file read from `path`.
+    fn parse(text: &str, path: &Path) -> Result<SweepSpec, InputError> {
+        let s: SweepSpec = toml::from_str(text).map_err(|e| InputError::toml(path, text, &e))?;
         let bad = |m: String| InputError::File {
             path: path.to_path_buf(),
             line: None,
