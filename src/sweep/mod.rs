@@ -21,7 +21,7 @@ use crate::protocol::stages::cyclic::Cyclic;
 use crate::protocol::stages::undrained::{Direction, Undrained};
 use crate::protocol::StageSpec;
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// A sweep file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -125,22 +125,9 @@ impl SweepSpec {
     /// A sweep file, or else a shipped sweep by name (`presets/NAME.toml`
     /// names it too), as presets are found.
     pub fn open(arg: &Path) -> Result<SweepSpec, InputError> {
-        if arg.exists() {
-            return SweepSpec::read(arg);
-        }
-        let name = arg.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
-        match BUILTIN.iter().find(|(n, _)| *n == name) {
-            Some((n, text)) => {
-                SweepSpec::parse(text, &PathBuf::from(format!("presets/{n}.toml (built in)")))
-            }
-            None => Err(InputError::File {
-                path: arg.to_path_buf(),
-                line: None,
-                message: format!(
-                    "no such file, nor a shipped sweep (shipped: {})",
-                    BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")
-                ),
-            }),
+        match crate::io::preset::shipped(arg, BUILTIN, "shipped sweep", "shipped")? {
+            None => SweepSpec::read(arg),
+            Some((text, path)) => SweepSpec::parse(text, &path),
         }
     }
 

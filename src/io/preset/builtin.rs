@@ -1,5 +1,40 @@
 //! The presets compiled into the binary, by name: everything in
-//! `presets/` that needs no other file.
+//! `presets/` that needs no other file; and how a file-or-name argument
+//! finds a shipped text (presets and sweeps alike).
+
+use crate::error::InputError;
+use std::path::{Path, PathBuf};
+
+/// A file-or-name argument: `Ok(None)` when `arg` is a file that exists
+/// (read it), else the shipped text named by its stem with the path to
+/// report it under (`presets/NAME.toml (built in)`), else an error naming
+/// `arg` and listing the shipped names: "no such file, nor a {what}
+/// ({listed}: …)".
+pub fn shipped(
+    arg: &Path,
+    texts: &[(&str, &'static str)],
+    what: &str,
+    listed: &str,
+) -> Result<Option<(&'static str, PathBuf)>, InputError> {
+    if arg.exists() {
+        return Ok(None);
+    }
+    let name = arg.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
+    match texts.iter().find(|(n, _)| *n == name) {
+        Some((n, text)) => Ok(Some((
+            text,
+            PathBuf::from(format!("presets/{n}.toml (built in)")),
+        ))),
+        None => Err(InputError::File {
+            path: arg.to_path_buf(),
+            line: None,
+            message: format!(
+                "no such file, nor a {what} ({listed}: {})",
+                texts.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")
+            ),
+        }),
+    }
+}
 
 /// Name and text of each built-in preset.
 pub const BUILTIN: &[(&str, &str)] = &[

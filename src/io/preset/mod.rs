@@ -8,7 +8,7 @@
 mod builtin;
 pub mod sections;
 
-pub use builtin::{BUILTIN, DEFAULT_PRESET};
+pub use builtin::{shipped, BUILTIN, DEFAULT_PRESET};
 pub use sections::{
     ConsolidationSpec, DampingSpec, DtSpec, EngineSpec, OutputSpec, PreparationSpec, SampleSpec,
 };
@@ -95,24 +95,12 @@ impl Preset {
     /// A preset file, or else a built-in preset by name (`presets/NAME.toml`
     /// names it too). Returns it with the directory that resolves its files.
     pub fn open(arg: &Path) -> Result<(Preset, PathBuf), InputError> {
-        if arg.exists() {
-            let dir = arg.parent().unwrap_or(Path::new(".")).to_path_buf();
-            return Ok((Preset::read(arg)?, dir));
-        }
-        let name = arg.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
-        match BUILTIN.iter().find(|(n, _)| *n == name) {
-            Some((n, text)) => Ok((
-                Preset::parse(text, &PathBuf::from(format!("presets/{n}.toml (built in)")))?,
-                PathBuf::from("presets"),
-            )),
-            None => Err(InputError::File {
-                path: arg.to_path_buf(),
-                line: None,
-                message: format!(
-                    "no such file, nor a built-in preset (built in: {})",
-                    BUILTIN.iter().map(|b| b.0).collect::<Vec<_>>().join(", ")
-                ),
-            }),
+        match builtin::shipped(arg, BUILTIN, "built-in preset", "built in")? {
+            None => {
+                let dir = arg.parent().unwrap_or(Path::new(".")).to_path_buf();
+                Ok((Preset::read(arg)?, dir))
+            }
+            Some((text, path)) => Ok((Preset::parse(text, &path)?, PathBuf::from("presets"))),
         }
     }
 
