@@ -197,7 +197,7 @@ pub enum SweepCommand {
 /// `grainlab ui [PRESET]`.
 #[derive(Debug, Default, clap::Args)]
 pub struct UiArgs {
-    /// A preset file or a built-in preset's name (default: daytona_beach_cyclic).
+    /// A preset file or a built-in preset's name (default: teaching_liquefaction).
     pub preset: Option<PathBuf>,
     /// Most redraws per second (lower it over slow links).
     #[arg(long, default_value_t = 15.0, value_parser = parse_fps)]

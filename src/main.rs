@@ -55,5 +55,9 @@ fn main() -> ExitCode {
             eprintln!("grainlab: {msg}");
             ExitCode::from(1)
         }
+        Err(Fail::Interrupted(msg)) => {
+            eprintln!("grainlab: {msg}");
+            ExitCode::from(130)
+        }
     }
 }

@@ -96,7 +96,8 @@ fn app(color: bool) -> App {
         stage: "cyclic".into(),
         stage_index: 7,
         stages: 7,
-        progress: 0.04,
+        progress: Some(0.04),
+        result: None,
         plan: "undrained cyclic shear at CSR 0.160 until R_u >= 0.9 or |gamma| > 15 %".into(),
         e: 0.2494,
         z: 3.12,
@@ -210,6 +211,70 @@ fn paused_pending_csr_and_liquefaction_are_visible() {
     assert!(s.contains("1.23 / 15 %"), "gamma against 15 %");
     assert!(s.contains("liquefied"));
     assert!(s.contains("p0' 40"), "p0' marked");
+}
+
+#[test]
+fn after_liquefaction_the_result_stays_on_screen() {
+    let mut app = app(true);
+    app.status.phase = Phase::Finished;
+    app.status.cycling = false;
+    app.status.cycle = 6.5;
+    app.status.gamma = 0.0321;
+    app.status.r_u = 0.91;
+    app.status.result = Some("liquefied at N = 6.5 by R_u".into());
+    app.status.plan = "finished: start a new sample (p, c) or cycle it (u)".into();
+    for (w, h) in [(120, 40), (80, 24)] {
+        let s = text(&render(&app, w, h));
+        assert!(
+            s.contains("RESULT: liquefied at N = 6.5 by R_u"),
+            "{w}×{h}:\n{s}"
+        );
+        assert!(s.contains("N 6.5"), "N kept at {w}×{h}:\n{s}");
+        assert!(
+            s.contains("3.21 / 15 %"),
+            "the gamma gauge keeps its value:\n{s}"
+        );
+    }
+}
+
+#[test]
+fn the_plan_wraps_and_stays_visible_at_80x24() {
+    let mut app = app(true);
+    app.status.phase = Phase::WaitingForIncrement;
+    app.status.stage = "consolidate".into();
+    app.status.plan = "next increment: servo walls from 10 to 20 kPa of 40, held until \
+                       within 1.0 % and UBF < 1e-3 (press i)"
+        .into();
+    let s = text(&render(&app, 80, 24));
+    assert!(s.contains("WAITING for i"), "{s}");
+    assert!(
+        s.contains("next increment: servo walls from 10 to 20 kPa"),
+        "{s}"
+    );
+    assert!(
+        s.contains("(press i)"),
+        "the plan's end wraps onto a line of its own:\n{s}"
+    );
+    assert!(
+        s.contains("step 201137"),
+        "the step count is shown too:\n{s}"
+    );
+}
+
+#[test]
+fn log_lines_wrap_instead_of_being_cut() {
+    let mut app = app(true);
+    let long = "undrained cycling queued after stage 6 (compact) at CSR 0.170, \
+                starting when the sample is consolidated";
+    app.push_log(Event {
+        kind: EventKind::Stage,
+        text: long.into(),
+    });
+    let s = text(&render(&app, 80, 24));
+    assert!(
+        s.contains(" consolidated"),
+        "the end of the newest line is shown:\n{s}"
+    );
 }
 
 #[test]

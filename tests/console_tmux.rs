@@ -81,6 +81,10 @@ fn wait_file(p: &Path) -> String {
 /// Starts `grainlab ARGS` in a new tmux server at 120×40, in `dir`; after
 /// it ends, the shell records its exit code and the terminal's modes.
 fn start(name: &str, dir: &Path, env: &str, args: &str) -> Tmux {
+    start_at(name, dir, env, args, (120, 40))
+}
+
+fn start_at(name: &str, dir: &Path, env: &str, args: &str, (w, h): (u16, u16)) -> Tmux {
     let d = dir.display().to_string();
     let bin = env!("CARGO_BIN_EXE_grainlab");
     let t = Tmux {
@@ -95,9 +99,9 @@ fn start(name: &str, dir: &Path, env: &str, args: &str) -> Tmux {
         "-s",
         "console",
         "-x",
-        "120",
+        &w.to_string(),
         "-y",
-        "40",
+        &h.to_string(),
         "sh",
         "-c",
         &script,
@@ -105,12 +109,33 @@ fn start(name: &str, dir: &Path, env: &str, args: &str) -> Tmux {
     t
 }
 
+/// The step count on the status panel (`…  step N`; the log's lines
+/// begin with `step N:`).
+fn step_on(screen: &str) -> u64 {
+    let at = screen.find("  step ").expect("a step count on screen") + 7;
+    screen[at..]
+        .split(|c: char| !c.is_ascii_digit())
+        .next()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no step count in:\n{screen}"))
+}
+
+/// The teaching preset at the smallest size: it opens on a pluviated
+/// sample, paused, with its plan; waiting for an increment is a pause in
+/// which `n` steps; the plan stays on screen, wrapped.
 #[test]
 fn teaching_opens_paused_and_says_what_comes_next() {
     let dir = tempfile::tempdir().unwrap();
-    let t = start("teach", dir.path(), "", "ui teaching_consolidation");
+    let t = start_at(
+        "teach",
+        dir.path(),
+        "",
+        "ui teaching_consolidation",
+        (80, 24),
+    );
     let s = t.wait_for("PAUSED");
-    assert!(s.contains("ottawa_rounded"), "{s}");
+    assert!(s.contains("ottawa_rounded · packing"), "{s}");
+    assert!(s.contains("68 grains"), "the pluviated sample:\n{s}");
     assert!(
         s.contains("each started by hand (i)"),
         "the plan is on screen:\n{s}"
@@ -121,8 +146,23 @@ fn teaching_opens_paused_and_says_what_comes_next() {
     // The plan line can reach the screen a frame after the pause: wait for
     // it rather than read the first waiting frame.
     t.wait_for("next increment: servo walls from 10 to 20 kPa");
+    let s = t.wait_for("(press i)");
+    let before = step_on(&s);
+    t.keys(&["n"]);
+    let deadline = Instant::now() + Duration::from_secs(DEADLINE_S);
+    loop {
+        let s = t.screen();
+        if step_on(&s) > before {
+            assert!(s.contains("WAITING"), "stepping keeps the wait:\n{s}");
+            assert!(s.contains("from 10 to 20 kPa"), "{s}");
+            break;
+        }
+        assert!(Instant::now() < deadline, "n did not step:\n{s}");
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    // i goes on to the next increment, and the console waits again there.
     t.keys(&["i"]);
-    t.wait_for("next increment: target 20 kPa");
+    t.wait_for("next increment: servo walls from 20 to 30 kPa");
     t.keys(&["q"]);
     assert_eq!(wait_file(&dir.path().join("exit")).trim(), "0");
 }
@@ -138,7 +178,7 @@ fn the_console_in_a_real_terminal() {
     t.keys(&["Space"]);
     t.wait_for("PAUSED");
     t.keys(&["+"]);
-    t.wait_for("CSR 0.170");
+    t.wait_for("CSR 0.060");
     t.keys(&["Space"]);
     t.keys(&["u"]);
     // The stress-path title stays once cycling has begun (log lines scroll).

@@ -368,6 +368,12 @@ fn new_sample_material_and_save() {
     }
     let back = Preset::read(&saved[0].join("preset.toml")).unwrap();
     assert_eq!(back.sample.material, "glass_beads");
+    assert!(
+        back.name.starts_with("glass_beads, pluviation, CSR ")
+            && back.name.contains("saved from the console at step"),
+        "the saved preset names what was saved, not the preset opened: {}",
+        back.name
+    );
     h.finish().unwrap();
 }
 

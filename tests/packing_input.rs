@@ -195,3 +195,21 @@ fn bench_json_has_the_documented_keys() {
     let c = v["contacts"].as_u64().unwrap();
     assert!((90..=180).contains(&c), "contacts {c}");
 }
+
+/// The shipped packings are in the binary: a `packings/NAME.csv` that is
+/// not on disk reads as the shipped one, the same as the file in the
+/// checkout (so the teaching preset works from any directory).
+#[test]
+fn shipped_packings_are_built_in() {
+    let disk = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/presets/packings/teaching_ottawa_rounded.csv"
+    ));
+    let on_disk = Packing::read(disk, true).unwrap();
+    let nowhere = Path::new("/nonexistent/packings/teaching_ottawa_rounded.csv");
+    let built_in = Packing::read(nowhere, true).unwrap();
+    assert_eq!(built_in, on_disk);
+    assert!(built_in.bounds.is_some(), "with its box");
+    let e = Packing::read(Path::new("/nonexistent/packings/other.csv"), true).unwrap_err();
+    assert!(e.to_string().contains("cannot read"), "{e}");
+}

@@ -171,3 +171,89 @@ fn run_writes_its_outputs_and_resume_reproduces_them() {
         history
     );
 }
+
+/// SIGINT (as Ctrl-C) stops a headless run at the end of its chunk: it
+/// keeps the history, a summary that says "interrupted" and a checkpoint,
+/// says how to go on, and exits 130; `resume` then ends where an
+/// uninterrupted run ends, bit for bit. The signal is sent once a stage
+/// line shows the run is under way, with the cyclic stage still to come.
+#[test]
+fn sigint_keeps_history_summary_and_checkpoint_and_exits_130() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let d = std::env::temp_dir().join(format!("grainlab-run-int-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    let exe = env!("CARGO_BIN_EXE_grainlab");
+    let out = d.join("interrupted");
+    let mut child = Command::new(exe)
+        .args([
+            "run",
+            "teaching_liquefaction",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut err = BufReader::new(child.stderr.take().unwrap());
+    let mut seen = String::new();
+    loop {
+        let mut line = String::new();
+        assert!(
+            err.read_line(&mut line).unwrap() > 0,
+            "the run ended before its compaction: {seen}"
+        );
+        seen.push_str(&line);
+        if line.contains("compact done") {
+            break;
+        }
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut err, &mut rest).unwrap();
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "exit code; stderr: {seen}{rest}");
+    assert!(
+        rest.contains("interrupted at step") && rest.contains("grainlab resume"),
+        "the message says how to go on: {rest}"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "interrupted");
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    assert!(history.lines().count() > 10, "the history so far is kept");
+    assert!(out.join("checkpoint.json").exists());
+
+    let r = Command::new(exe)
+        .args(["resume", out.to_str().unwrap(), "--quiet"])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let whole = d.join("whole");
+    let r = Command::new(exe)
+        .args([
+            "run",
+            "teaching_liquefaction",
+            "--out",
+            whole.to_str().unwrap(),
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    for f in ["history.csv", "final_packing.csv"] {
+        assert!(
+            std::fs::read(out.join(f)).unwrap() == std::fs::read(whole.join(f)).unwrap(),
+            "{f}: the resumed run differs from the uninterrupted one"
+        );
+    }
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "finished");
+    let _ = std::fs::remove_dir_all(&d);
+}

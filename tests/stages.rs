@@ -1,6 +1,7 @@
 //! Contract: stages one at a time through the library API, and failures.
 //! * Consolidation by hand pauses at every increment, each held at
-//!   equilibrium, and goes on when asked; a stage can be run alone.
+//!   equilibrium, steps by hand while it waits (the walls hold), and goes
+//!   on when asked; a stage can be run alone.
 //! * A strain-controlled stage moves the walls at the set rates and records
 //!   the strains it imposes.
 //! * A run that goes unstable exits with code 1 and keeps what it wrote.
@@ -50,8 +51,29 @@ fn consolidation_by_hand_then_strain_control() {
         match run.run_to_end().unwrap() {
             Status::WaitingForIncrement => {
                 let s = grainlab::measure::wall_stresses(run.sim()).unwrap();
-                pauses.push(s.iter().sum::<f64>() / 4.0);
+                let held = s.iter().sum::<f64>() / 4.0;
+                pauses.push(held);
+                if pauses.len() == 1 {
+                    // Waiting is a pause: stepping by hand holds the walls
+                    // at the increment reached, and the wait goes on.
+                    let target = run.current_target();
+                    let step = run.total_steps();
+                    assert_eq!(run.step_held(2000).unwrap(), Status::WaitingForIncrement);
+                    assert_eq!(run.total_steps(), step + 2000, "the steps ran");
+                    assert_eq!(run.current_target(), target, "the target is held");
+                    let s = grainlab::measure::wall_stresses(run.sim()).unwrap();
+                    let now = s.iter().sum::<f64>() / 4.0;
+                    assert!(
+                        (now - held).abs() < 0.02 * held,
+                        "held {held} Pa, now {now} Pa"
+                    );
+                    assert!(run.plan().contains("from 10 to 20 kPa"), "{}", run.plan());
+                }
                 run.next_increment();
+                assert!(
+                    run.current_target() > held * 1.4,
+                    "i raises the target at once"
+                );
             }
             Status::Finished => break,
             Status::Running => unreachable!(),

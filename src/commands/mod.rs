@@ -1,6 +1,6 @@
 //! The subcommands, one file each, on top of the library. Each returns a
-//! [`Fail`] that sorts errors into bad input (exit code 2) and failed runs
-//! (exit code 1).
+//! [`Fail`] that sorts errors into bad input (exit code 2), failed runs
+//! (exit code 1) and interrupted ones (exit code 130).
 
 pub mod accuracy;
 pub mod bench;
@@ -18,6 +18,8 @@ pub enum Fail {
     Input(String),
     /// The run failed: exit code 1.
     Run(String),
+    /// Stopped by SIGINT or SIGTERM, what there was kept: exit code 130.
+    Interrupted(String),
 }
 
 impl From<InputError> for Fail {

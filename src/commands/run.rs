@@ -5,8 +5,10 @@ use super::Fail;
 use crate::cli::RunOptions;
 use grainlab::io::output::write_atomic;
 use grainlab::io::run_dir::{self, Extras, RunLabel};
+use grainlab::protocol::{Run, StageSpec, Status};
 use grainlab::shapes::library;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// `grainlab run`.
 pub fn run(preset_path: &Path, out: &Path, options: &RunOptions) -> Result<(), Fail> {
@@ -56,8 +58,14 @@ pub fn resume(dir: &Path, options: &RunOptions) -> Result<(), Fail> {
     )
 }
 
+/// Set by SIGINT or SIGTERM; the run stops at the end of its chunk.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Steps between progress updates and interruption checks.
+const CHUNK: u64 = 5_000;
+
 fn drive(
-    mut run: grainlab::protocol::Run,
+    mut run: Run,
     preset: &grainlab::io::preset::Preset,
     preset_path: &str,
     out: &Path,
@@ -68,48 +76,56 @@ fn drive(
         checkpoint_every,
         ..
     } = *options;
-    use grainlab::protocol::Status;
+    // A second signal while the first is handled kills at once, as usual.
+    let _ = ctrlc::set_handler(|| {
+        if INTERRUPTED.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    });
     let t0 = std::time::Instant::now();
-    let n = run.stages().len() as u64;
-    let bar = if quiet {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new(1000 * n)
+    let checkpoint = |run: &Run| {
+        let c = serde_json::to_string(&run.checkpoint()).expect("checkpoints serialise");
+        write_atomic(&out.join("checkpoint.json"), &c)
+            .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))
     };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{prefix:>12} [{bar:32}] {percent:>3}% {msg} ETA {eta}",
-        )
-        .expect("a valid template")
-        .progress_chars("=> "),
-    );
-    let chunk = checkpoint_every.unwrap_or(5_000).min(5_000);
+    let chunk = checkpoint_every.unwrap_or(CHUNK).min(CHUNK);
     let mut since_checkpoint = 0;
+    let mut progress = StageProgress::new(quiet);
     let result = loop {
-        match run.advance(chunk) {
-            Ok(Status::Finished) => break Ok(()),
+        if INTERRUPTED.load(Ordering::SeqCst) {
+            break Err(None);
+        }
+        let stage = run.current();
+        progress.show(&run);
+        match run.advance_in_stage(chunk) {
+            Ok(Status::Finished) if run.current() == stage => break Ok(()),
             Ok(Status::WaitingForIncrement) => run.next_increment(),
-            Ok(Status::Running) => {}
-            Err(e) => break Err(e),
+            Ok(_) => {}
+            Err(e) => break Err(Some(e)),
+        }
+        if run.current() != stage {
+            progress.done(&run, stage);
+            if matches!(run.stages()[stage], StageSpec::Pluviate(_)) {
+                write_packing(out, &run, "pluviated_packing")?;
+            }
         }
         since_checkpoint += chunk;
         if let Some(every) = checkpoint_every {
             if since_checkpoint >= every {
                 since_checkpoint = 0;
-                let c = serde_json::to_string(&run.checkpoint()).expect("checkpoints serialise");
-                write_atomic(&out.join("checkpoint.json"), &c)
-                    .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))?;
+                checkpoint(&run)?;
             }
         }
-        bar.set_prefix(run.stage_name());
-        bar.set_message(format!("step {}", run.total_steps()));
-        bar.set_position((1000.0 * (run.current() as f64 + run.stage_progress())) as u64);
     };
-    bar.finish_and_clear();
+    progress.clear();
     let status = match &result {
         Ok(()) => "finished".to_string(),
-        Err(e) => format!("failed: {e}"),
+        Err(None) => "interrupted".to_string(),
+        Err(Some(e)) => format!("failed: {e}"),
     };
+    if matches!(result, Err(None)) {
+        checkpoint(&run)?;
+    }
     // Whatever happened, keep what there is.
     let wall = t0.elapsed().as_secs_f64();
     let label = RunLabel {
@@ -123,26 +139,171 @@ fn drive(
     match result {
         Ok(()) => {
             if !quiet {
-                let sim = run.sim();
-                let p = grainlab::measure::wall_stresses(sim)
-                    .map_or(0.0, |s| s.iter().sum::<f64>() / 4.0);
-                println!(
-                    "{}: {} grains, e = {:.4}, Z = {:.2}, p' = {:.0} Pa after {} steps ({:.1} s); wrote {}",
-                    preset.name,
-                    sim.grains().len(),
-                    grainlab::measure::void_ratio(sim).unwrap_or(f64::NAN),
-                    grainlab::measure::coordination(sim).z,
-                    p,
-                    run.total_steps(),
-                    wall,
-                    out.display()
-                );
+                println!("{}", ending(&run, preset, wall, out));
             }
             Ok(())
         }
-        Err(e) => Err(Fail::Run(format!(
+        Err(None) => Err(Fail::Interrupted(format!(
+            "interrupted at step {} ({} {}/{}); history, summary and a checkpoint are in {}; \
+             go on with: grainlab resume {}",
+            run.total_steps(),
+            run.stage_name(),
+            (run.current() + 1).min(run.stages().len()),
+            run.stages().len(),
+            out.display(),
+            out.display()
+        ))),
+        Err(Some(e)) => Err(Fail::Run(format!(
             "{e} (outputs so far written to {})",
             out.display()
         ))),
+    }
+}
+
+/// The last line of a finished run: the sample, the test's result and
+/// where everything is.
+fn ending(run: &Run, preset: &grainlab::io::preset::Preset, wall: f64, out: &Path) -> String {
+    let sim = run.sim();
+    let p = grainlab::measure::wall_stresses(sim).map_or(0.0, |s| s.iter().sum::<f64>() / 4.0);
+    let result = match (run.result(), run.liquefaction()) {
+        (Some(r), Some(l)) => format!("; {r} at CSR {:.3}", l.csr),
+        (Some(r), None) => format!("; {r}"),
+        _ => String::new(),
+    };
+    format!(
+        "{}: {} grains, e = {:.4}, Z = {:.2}, p' = {:.0} Pa{result}; {} steps in {:.1} s; wrote {}",
+        preset.name,
+        sim.grains().len(),
+        grainlab::measure::void_ratio(sim).unwrap_or(f64::NAN),
+        grainlab::measure::coordination(sim).z,
+        p,
+        run.total_steps(),
+        wall,
+        out.display()
+    )
+}
+
+/// Writes the sample as it is now as a packing file (SPEC §8), `NAME.csv`
+/// and `NAME.box`, to start other runs from.
+fn write_packing(out: &Path, run: &Run, name: &str) -> Result<(), Fail> {
+    let (csv, bounds) = grainlab::io::output::packing_csv(run.sim());
+    let io = |file: String, text: &str| {
+        write_atomic(&out.join(&file), text)
+            .map_err(|e| Fail::Run(format!("{}: {e}", out.join(&file).display())))
+    };
+    io(format!("{name}.csv"), &csv)?;
+    if let Some(b) = bounds {
+        io(format!("{name}.box"), &b)?;
+    }
+    Ok(())
+}
+
+/// The progress line of the current stage: a bar with its time to go for
+/// a stage of known length (strain, cycles), else a spinner with what it
+/// waits on; a line for each stage that ends.
+struct StageProgress {
+    bar: indicatif::ProgressBar,
+    stage: Option<usize>,
+    quiet: bool,
+}
+
+impl StageProgress {
+    fn new(quiet: bool) -> StageProgress {
+        let bar = if quiet {
+            indicatif::ProgressBar::hidden()
+        } else {
+            indicatif::ProgressBar::new(1000)
+        };
+        StageProgress {
+            bar,
+            stage: None,
+            quiet,
+        }
+    }
+
+    fn prefix(run: &Run, k: usize) -> String {
+        format!(
+            "[{}/{}] {}",
+            k + 1,
+            run.stages().len(),
+            run.stages().get(k).map_or("done", |s| s.name())
+        )
+    }
+
+    /// Updates the line for the stage under way.
+    fn show(&mut self, run: &Run) {
+        let k = run.current();
+        if k >= run.stages().len() {
+            return;
+        }
+        let known = run.stage_progress();
+        if self.stage != Some(k) {
+            self.stage = Some(k);
+            let template = match (known.is_some(), run.cycling()) {
+                (true, true) => "{prefix} [{bar:24}] {msg}  {elapsed}, {eta} to the cycle limit",
+                (true, false) => "{prefix} [{bar:24}] {percent:>3}% {msg}  {elapsed}, ETA {eta}",
+                (false, _) => "{prefix} {spinner} {msg}  {elapsed}",
+            };
+            self.bar.reset();
+            self.bar.set_style(
+                indicatif::ProgressStyle::with_template(template)
+                    .expect("a valid template")
+                    .progress_chars("=> "),
+            );
+            self.bar.set_prefix(Self::prefix(run, k));
+        }
+        if let Some(f) = known {
+            self.bar.set_position((1000.0 * f) as u64);
+        } else {
+            self.bar.tick();
+        }
+        let r = run.measure_now();
+        let msg = if run.cycling() {
+            let max = run.cyclic_stage().map_or(0.0, |c| c.max_cycles);
+            format!(
+                "N {:.1}/{max:.0}  R_u {:.3}  gamma {:.2} %",
+                run.cycles(),
+                r.r_u,
+                100.0 * r.gamma
+            )
+        } else {
+            format!(
+                "e {:.4}  p' {:.1} kPa  UBF {:.1e}  step {}",
+                r.e,
+                r.p / 1e3,
+                r.ubf,
+                run.total_steps()
+            )
+        };
+        self.bar.set_message(msg);
+    }
+
+    /// Prints the line of stage `k`, just ended.
+    fn done(&mut self, run: &Run, k: usize) {
+        let Some(r) = run.results().last() else {
+            return;
+        };
+        let line = format!(
+            "{} done: {} steps in {:.1} s; e {:.4}, Z {:.2}, p' {:.1} kPa, {} grains",
+            Self::prefix(run, k),
+            r.steps,
+            r.wall_s,
+            r.e,
+            r.z,
+            r.p / 1e3,
+            r.grains
+        );
+        // Into a log file too, where no bar is drawn.
+        if self.quiet {
+        } else if self.bar.is_hidden() {
+            eprintln!("{line}");
+        } else {
+            self.bar.println(line);
+        }
+        self.stage = None;
+    }
+
+    fn clear(&self) {
+        self.bar.finish_and_clear();
     }
 }

@@ -34,10 +34,38 @@ pub fn box_path(csv: &Path) -> PathBuf {
 
 impl Packing {
     /// Reads `path` and, when present, its `.box` sidecar (`require_box`
-    /// makes a missing one an error).
+    /// makes a missing one an error). A `packings/NAME.csv` that is not on
+    /// disk is the shipped packing of that name, if there is one
+    /// ([`BUILTIN`]), as a preset's name is the shipped preset.
     pub fn read(path: &Path, require_box: bool) -> Result<Packing, InputError> {
+        if !path.exists() {
+            if let Some((_, csv, bx)) = shipped(path) {
+                let mut p = Packing::parse(csv, path)?;
+                p.bounds = Some(parse_box(bx, &box_path(path))?);
+                return Ok(p);
+            }
+        }
         let text = std::fs::read_to_string(path)
             .map_err(|e| file_err(path, None, format!("cannot read: {e}")))?;
+        let mut p = Packing::parse(&text, path)?;
+        let bp = box_path(path);
+        p.bounds = if bp.exists() {
+            Some(read_box(&bp)?)
+        } else if require_box {
+            return Err(file_err(
+                &bp,
+                None,
+                "missing: a packing needs its box file `xmin xmax ymin ymax`",
+            ));
+        } else {
+            None
+        };
+        Ok(p)
+    }
+
+    /// Parses a packing's CSV text (`path` names it in messages), without
+    /// its box.
+    pub fn parse(text: &str, path: &Path) -> Result<Packing, InputError> {
         let mut lines = text.lines().enumerate();
         let (_, header) = lines
             .next()
@@ -110,19 +138,10 @@ impl Packing {
         if disks.is_empty() {
             return Err(file_err(path, None, "no disks after the header"));
         }
-        let bp = box_path(path);
-        let bounds = if bp.exists() {
-            Some(read_box(&bp)?)
-        } else if require_box {
-            return Err(file_err(
-                &bp,
-                None,
-                "missing: a packing needs its box file `xmin xmax ymin ymax`",
-            ));
-        } else {
-            None
-        };
-        Ok(Packing { disks, bounds })
+        Ok(Packing {
+            disks,
+            bounds: None,
+        })
     }
 
     /// Groups the disks into grains by label, in order of first appearance.
@@ -153,10 +172,34 @@ impl Packing {
     }
 }
 
+/// The packings shipped in the binary: name, CSV and box. The teaching
+/// preset starts from one, so that it opens on a pluviated sample
+/// (regenerate with `benches/teaching_packing.sh`).
+pub const BUILTIN: &[(&str, &str, &str)] = &[(
+    "teaching_ottawa_rounded",
+    include_str!("../../presets/packings/teaching_ottawa_rounded.csv"),
+    include_str!("../../presets/packings/teaching_ottawa_rounded.box"),
+)];
+
+/// The shipped packing a missing `…/packings/NAME.csv` names.
+fn shipped(path: &Path) -> Option<&'static (&'static str, &'static str, &'static str)> {
+    let dir = path.parent()?.file_name()?;
+    let name = path.file_stem()?.to_str()?;
+    if dir != "packings" || path.extension()? != "csv" {
+        return None;
+    }
+    BUILTIN.iter().find(|b| b.0 == name)
+}
+
 /// Reads a `.box` file: four numbers `xmin xmax ymin ymax`.
 pub fn read_box(path: &Path) -> Result<[Real; 4], InputError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| file_err(path, None, format!("cannot read: {e}")))?;
+    parse_box(&text, path)
+}
+
+/// Parses a box's text (`path` names it in messages).
+fn parse_box(text: &str, path: &Path) -> Result<[Real; 4], InputError> {
     let nums: Vec<&str> = text.split_whitespace().collect();
     if nums.len() != 4 {
         return Err(file_err(

@@ -117,8 +117,12 @@ pub struct Status {
     pub stage_index: usize,
     /// Number of stages.
     pub stages: usize,
-    /// Fraction of the current stage done (rough).
-    pub progress: Real,
+    /// Fraction of the current stage done, when its end is known
+    /// beforehand (`None` for a stage that ends on a condition).
+    pub progress: Option<Real>,
+    /// The test's result once there is one ("liquefied at N = 3.5 by
+    /// R_u"), kept on screen after the run ends.
+    pub result: Option<String>,
     /// What happens next, in words.
     pub plan: String,
     /// Void ratio.

@@ -327,7 +327,10 @@ impl Worker {
         };
         let before = run.total_steps();
         let t0 = Instant::now();
-        let result = run.advance(n.unwrap_or(self.chunk));
+        let result = match n {
+            Some(n) => run.step_held(n),
+            None => run.advance(self.chunk),
+        };
         let dt = t0.elapsed().as_secs_f64();
         let steps = run.total_steps() - before;
         self.stats.steps += steps;
@@ -383,15 +386,19 @@ impl Worker {
                 let t = if self.paused { "paused" } else { "resumed" };
                 self.info(EventKind::Info, t);
             }
-            Command::Step(n) => {
-                if !self.paused {
-                    self.info(EventKind::Info, "single steps need a pause first (space)");
-                } else if matches!(self.phase, Phase::Running) {
-                    self.advance(Some(n));
-                } else {
-                    self.info(EventKind::Info, "nothing to step: the run is not running");
+            Command::Step(n) => match self.phase {
+                // Waiting for an increment is a pause: steps hold the walls
+                // at the increment reached.
+                Phase::WaitingForIncrement => self.advance(Some(n)),
+                Phase::Running if self.paused => self.advance(Some(n)),
+                Phase::Running => {
+                    self.info(EventKind::Info, "single steps need a pause first (space)")
                 }
-            }
+                _ => self.info(
+                    EventKind::Info,
+                    "nothing to step: the run has ended (p, c: new sample; u: cycle it)",
+                ),
+            },
             Command::AdjustCsr(d) => self.adjust_csr(d),
             Command::NewSample(p) => {
                 self.preset.preparation =
@@ -464,6 +471,37 @@ impl Worker {
         }
     }
 
+    /// The preset of what is on screen: its own name and description (the
+    /// material, preparation and CSR may have changed since the preset was
+    /// opened), and the CSR now in force.
+    fn saved_preset(&self, run: &Run) -> Preset {
+        let mut p = self.preset.clone();
+        let csr = if run.cycling() {
+            run.pending_csr().unwrap_or(run.csr())
+        } else {
+            run.next_csr().unwrap_or(cyclic_template(&p).csr)
+        };
+        for st in &mut p.stages {
+            if let StageSpec::Cyclic(c) = st {
+                c.csr = csr;
+            }
+        }
+        p.name = format!(
+            "{}, {}, CSR {csr:.3}: saved from the console at step {}",
+            p.sample.material,
+            p.preparation.label(),
+            run.total_steps()
+        );
+        p.description = format!(
+            "Saved from the console in stage {} ({}), from the preset \"{}\"; \
+             `grainlab resume` continues it from its checkpoint.",
+            (run.current() + 1).min(run.stages().len()),
+            run.stage_name(),
+            self.preset.name
+        );
+        p
+    }
+
     fn save(&mut self) {
         let Some(run) = self.run.as_ref() else {
             return self.info(EventKind::Error, "nothing to save");
@@ -474,10 +512,11 @@ impl Worker {
             self.preset.preparation.name(),
             run.total_steps()
         ));
+        let saved = self.saved_preset(run);
         let write = || -> Result<(), String> {
-            let preset = toml::to_string(&self.preset).map_err(|e| e.to_string())?;
+            let preset = toml::to_string(&saved).map_err(|e| e.to_string())?;
             let label = RunLabel {
-                name: &self.preset.name,
+                name: &saved.name,
                 preset_path: "saved from the console",
                 seed: self.preset.seed,
                 status: "saved",
@@ -551,6 +590,19 @@ impl Worker {
         let template = cyclic_template(&self.preset);
         let cyc = run.cyclic_stage().unwrap_or(&template);
         let is_cycling = run.cycling();
+        // After the test, N and gamma stay at their values at its end.
+        let (cycle, gamma) = match (is_cycling, run.liquefaction()) {
+            (true, _) => (run.cycles(), row.gamma),
+            (false, Some(l)) => (
+                l.cycles,
+                run.history()
+                    .iter()
+                    .rev()
+                    .find(|r| r.stage == "cyclic")
+                    .map_or(0.0, |r| r.gamma),
+            ),
+            (false, None) => (0.0, 0.0),
+        };
         Status {
             material: self.preset.sample.material.clone(),
             preparation: self.preset.preparation.name().into(),
@@ -558,6 +610,7 @@ impl Worker {
             stage_index: (run.current() + 1).min(run.stages().len()),
             stages: run.stages().len(),
             progress: run.stage_progress(),
+            result: run.result(),
             plan: run.plan(),
             e: measure::void_ratio(sim).unwrap_or(Real::NAN),
             z: measure::coordination(sim).z,
@@ -566,8 +619,8 @@ impl Worker {
             p: row.p,
             q: row.q,
             r_u: row.r_u,
-            gamma: if is_cycling { row.gamma } else { 0.0 },
-            cycle: run.cycles(),
+            gamma,
+            cycle,
             csr: if is_cycling {
                 run.csr()
             } else {

@@ -207,6 +207,25 @@ impl Run {
         })
     }
 
+    /// The result of the run's test in a few words, once there is one:
+    /// liquefied or not and when (by which criterion), or the undrained
+    /// peak and phase transformation.
+    pub fn result(&self) -> Option<String> {
+        if let Some(l) = self.liquefaction() {
+            return Some(match l.criterion {
+                Criterion::NotLiquefied => format!("no liquefaction in {} cycles", l.cycles),
+                c => format!("liquefied at N = {} by {}", l.cycles, c.name()),
+            });
+        }
+        self.undrained().map(|u| {
+            format!(
+                "undrained peak q/p0' = {:.3}, phase transformation p'/p0' = {:.3}",
+                u.peak.q.abs() / u.p0,
+                u.phase_transformation.p / u.p0
+            )
+        })
+    }
+
     /// Whether the current stage is cyclic shear.
     pub fn cycling(&self) -> bool {
         matches!(self.current_stage(), Some(StageSpec::Cyclic(_)))
@@ -300,12 +319,12 @@ impl Run {
         })
     }
 
-    /// A rough fraction of the current stage done, for progress bars.
-    pub fn stage_progress(&self) -> f64 {
-        let (Some(stage), Some(st)) = (self.current_stage(), self.d.state.as_ref()) else {
-            return 1.0;
-        };
-        stage.progress(st, &self.rig).clamp(0.0, 1.0)
+    /// The fraction of the current stage done, when its end is known
+    /// beforehand ([`crate::protocol::stages::Stage::progress`]); `None`
+    /// for a stage that ends on a condition, or after the end.
+    pub fn stage_progress(&self) -> Option<f64> {
+        let (stage, st) = (self.current_stage()?, self.d.state.as_ref()?);
+        stage.progress(st, &self.rig).map(|f| f.clamp(0.0, 1.0))
     }
 
     /// Queues undrained cyclic shear with `spec`: it starts as soon as the
@@ -367,17 +386,46 @@ impl Run {
 
     /// Applies the next consolidation increment after a pause by hand.
     pub fn next_increment(&mut self) {
+        if let (Some(StageSpec::Consolidate(c)), Some(StageState::Consolidate(st))) =
+            (self.d.stages.get(self.d.current), self.d.state.as_mut())
+        {
+            if st.held {
+                c.raise(st, &mut self.rig);
+            }
+        }
         self.rig.d.paused = false;
     }
 
     /// Advances up to `max_steps` steps (stopping early at a pause or the end).
     pub fn advance(&mut self, max_steps: u64) -> Result<Status, RunError> {
+        self.advance_from(max_steps, false, false)
+    }
+
+    /// As [`Run::advance`], but stopping at the end of the current stage,
+    /// before the next one begins: the sample as that stage left it.
+    pub fn advance_in_stage(&mut self, max_steps: u64) -> Result<Status, RunError> {
+        self.advance_from(max_steps, false, true)
+    }
+
+    /// Steps `n` times while waiting for an increment, the walls holding
+    /// the one reached (stepping through an equilibrium by hand); without
+    /// a wait, the same as [`Run::advance`].
+    pub fn step_held(&mut self, n: u64) -> Result<Status, RunError> {
+        self.advance_from(n, true, false)
+    }
+
+    fn advance_from(
+        &mut self,
+        max_steps: u64,
+        through_pause: bool,
+        one_stage: bool,
+    ) -> Result<Status, RunError> {
         let start = self.total_steps();
         while self.total_steps() - start < max_steps {
             if self.d.current >= self.d.stages.len() {
                 return Ok(Status::Finished);
             }
-            if self.rig.d.paused {
+            if self.rig.d.paused && !through_pause {
                 return Ok(Status::WaitingForIncrement);
             }
             let t0 = Instant::now();
@@ -387,7 +435,12 @@ impl Run {
             let done = self.step_stage(n);
             self.d.clock.wall_s += t0.elapsed().as_secs_f64();
             match done {
-                Ok(true) => self.finish_stage(),
+                Ok(true) => {
+                    self.finish_stage();
+                    if one_stage {
+                        break;
+                    }
+                }
                 Ok(false) => {}
                 Err(e) => {
                     let step = self.total_steps();
@@ -409,11 +462,11 @@ impl Run {
     }
 
     /// Runs until the current stage is done (one equilibrium, by hand), or
-    /// a pause.
+    /// a pause; the next stage has not begun.
     pub fn advance_stage(&mut self) -> Result<Status, RunError> {
         let stage = self.d.current;
         while self.d.current == stage {
-            match self.advance(CHUNK)? {
+            match self.advance_in_stage(CHUNK)? {
                 Status::Running => {}
                 s => return Ok(s),
             }

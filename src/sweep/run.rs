@@ -3,7 +3,7 @@
 
 use super::{finished, Job, SweepSpec};
 use crate::io::run_dir::{self, Extras, RunLabel};
-use crate::protocol::{Criterion, Run, Status};
+use crate::protocol::{Run, Status};
 use std::path::Path;
 
 /// The jobs that shear one prepared sample: those of the same material,
@@ -90,26 +90,12 @@ pub fn run_sample(jobs: &[&Job], out: &Path, library: &Path, done: &Done<'_>) ->
 /// What a sweep reports each job's end to: the job and its outcome.
 pub type Done<'a> = dyn Fn(&Job, &str) + Sync + 'a;
 
-/// A job's outcome in a few words: liquefied or not and when, the
-/// undrained peak and phase transformation, or the failure.
+/// A job's outcome in a few words: [`Run::result`], or the failure.
 pub fn outcome(run: &Run, status: &str) -> String {
-    if status != "finished" {
-        return status.to_string();
+    match run.result() {
+        Some(r) if status == "finished" => r,
+        _ => status.to_string(),
     }
-    if let Some(l) = run.liquefaction() {
-        return match l.criterion {
-            Criterion::NotLiquefied => format!("no liquefaction in {} cycles", l.cycles),
-            c => format!("liquefied at N = {} by {}", l.cycles, c.name()),
-        };
-    }
-    if let Some(u) = run.undrained() {
-        return format!(
-            "undrained peak q/p0' = {:.3}, phase transformation p'/p0' = {:.3}",
-            u.peak.q.abs() / u.p0,
-            u.phase_transformation.p / u.p0
-        );
-    }
-    status.to_string()
 }
 
 /// Writes one job's run directory.

@@ -59,7 +59,7 @@ pub fn panels(area: Rect) -> Option<Panels> {
             log: right[3],
         })
     } else {
-        let rows = split(Direction::Vertical, area, &[Min(10), Length(11)]);
+        let rows = split(Direction::Vertical, area, &[Min(10), Length(12)]);
         let top = split(
             Direction::Horizontal,
             rows[0],
@@ -67,7 +67,7 @@ pub fn panels(area: Rect) -> Option<Panels> {
         );
         // The status lines need 56 columns; the log takes what is left.
         let bottom = split(Direction::Horizontal, rows[1], &[Length(56), Min(20)]);
-        let left = split(Direction::Vertical, bottom[0], &[Length(4), Length(7)]);
+        let left = split(Direction::Vertical, bottom[0], &[Length(4), Length(8)]);
         Some(Panels {
             sample: top[0],
             stress: top[1],

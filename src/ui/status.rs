@@ -32,7 +32,10 @@ pub fn time(t: f64) -> String {
     }
 }
 
-/// Draws the panel into `area`.
+/// Draws the panel into `area`. The lines come in order of importance,
+/// so that a short panel (80×24) cuts the least needed: what is happening
+/// and what comes next (wrapped, never cut), the result, the state, the
+/// cycle, then the engine.
 pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let st = &app.status;
     let (phase, phase_style) = match (st.phase, app.worker_gone.is_some()) {
@@ -40,9 +43,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         _ if app.sample == 0 => ("○ starting", theme.dim()),
         (Phase::Running, _) => ("▶ running", theme.ok()),
         (Phase::Paused, _) => ("⏸ PAUSED", theme.accent()),
-        (Phase::WaitingForIncrement, _) => {
-            ("⏸ WAITING: i applies the next increment", theme.accent())
-        }
+        (Phase::WaitingForIncrement, _) => ("⏸ WAITING for i (n steps)", theme.accent()),
         (Phase::Finished, _) => ("■ finished", theme.ok()),
         (Phase::Failed, _) => ("✖ FAILED (see log)", theme.alarm()),
     };
@@ -52,11 +53,14 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             Span::styled(format!("{v}  "), theme.text()),
         ]
     };
-    let pct = (st.progress * 100.0).round();
+    let done = st
+        .progress
+        .map(|p| format!(" {:.0} %", (p * 100.0).round()))
+        .unwrap_or_default();
     let mut l1 = vec![Span::styled(format!("{phase}  "), phase_style)];
     l1.extend(kv(
         "stage",
-        format!("{}/{} {} {pct:.0} %", st.stage_index, st.stages, st.stage),
+        format!("{}/{} {}{done}", st.stage_index, st.stages, st.stage),
     ));
     let mut l2 = Vec::new();
     l2.extend(kv("e", format!("{:.4}", st.e)));
@@ -86,16 +90,22 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             last.content = last.content.trim_end().to_string().into();
         }
     }
-    let lines = vec![
+    let mut lines = vec![
         Line::from(l1),
-        Line::from(l2),
-        Line::from(l3),
-        Line::from(l4),
         Line::from(vec![
-            Span::styled("next ", theme.dim()),
+            Span::styled("plan ", theme.dim()),
             Span::styled(st.plan.clone(), theme.text()),
         ]),
     ];
+    if let Some(r) = &st.result {
+        let style = if r.starts_with("liquefied") {
+            theme.alarm()
+        } else {
+            theme.ok()
+        };
+        lines.push(Line::styled(format!("RESULT: {r}"), style));
+    }
+    lines.extend([Line::from(l2), Line::from(l3), Line::from(l4)]);
     let title = format!(" {} · {} ", st.material, st.preparation);
     let p = Paragraph::new(lines).wrap(Wrap { trim: true }).block(
         Block::default()

@@ -8,7 +8,8 @@ use crate::math::Real;
 use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::symbols::Marker;
-use ratatui::widgets::{Axis, Block, Borders, Chart, Dataset, GraphType, LegendPosition};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Axis, Block, Borders, Chart, Dataset, GraphType};
 use ratatui::Frame;
 
 /// Points drawn at most (the path is thinned evenly beyond this).
@@ -42,16 +43,29 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let tau_lo = [(0.0, -tau), (x_hi, -tau)];
     let p0_mark = [(p0, -0.08 * y_hi), (p0, 0.08 * y_hi)];
     let now = [pts.last().copied().unwrap_or((st.p * kpa, st.q * kpa))];
+    // The legend goes under the chart, outside the data, in the colours
+    // of the lines it names.
+    let mut legend = vec![
+        Span::styled("── ", Style::default().fg(theme.path())),
+        Span::styled("path ", theme.dim()),
+        Span::styled("█ ", theme.accent()),
+        Span::styled("now ", theme.dim()),
+    ];
     let mut sets = vec![Dataset::default()
-        .name("path")
         .marker(Marker::Braille)
         .graph_type(GraphType::Line)
         .style(Style::default().fg(theme.path()))
         .data(&pts)];
     if p0 > 0.0 {
+        let reference = Style::default().fg(theme.reference());
+        legend.extend([
+            Span::styled("── ", reference),
+            Span::styled(format!("±τcyc {tau:.1} "), theme.dim()),
+            Span::styled("│ ", reference),
+            Span::styled(format!("p0' {p0:.0} "), theme.dim()),
+        ]);
         sets.push(
             Dataset::default()
-                .name(format!("±τcyc {tau:.1}"))
                 .marker(Marker::Braille)
                 .graph_type(GraphType::Line)
                 .style(Style::default().fg(theme.reference()))
@@ -66,7 +80,6 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         );
         sets.push(
             Dataset::default()
-                .name(format!("p0' {p0:.0}"))
                 .marker(Marker::Braille)
                 .graph_type(GraphType::Line)
                 .style(Style::default().fg(theme.reference()))
@@ -89,7 +102,8 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
                 } else {
                     " Stress path  q–p' (kPa) "
                 })
-                .title_style(theme.title()),
+                .title_style(theme.title())
+                .title_bottom(Line::from(legend)),
         )
         .x_axis(
             Axis::default()
@@ -113,11 +127,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
                     format!("{y_hi:.0}"),
                 ]),
         )
-        .legend_position(Some(LegendPosition::TopRight))
-        .hidden_legend_constraints((
-            ratatui::layout::Constraint::Ratio(1, 2),
-            ratatui::layout::Constraint::Ratio(1, 2),
-        ));
+        .legend_position(None);
     f.render_widget(chart, area);
 }
 

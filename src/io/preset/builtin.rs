@@ -39,6 +39,10 @@ pub fn shipped(
 /// Name and text of each built-in preset.
 pub const BUILTIN: &[(&str, &str)] = &[
     (
+        "teaching_liquefaction",
+        include_str!("../../../presets/teaching_liquefaction.toml"),
+    ),
+    (
         "daytona_beach_cyclic",
         include_str!("../../../presets/daytona_beach_cyclic.toml"),
     ),
@@ -85,4 +89,4 @@ pub const BUILTIN: &[(&str, &str)] = &[
 ];
 
 /// The console's preset when none is named.
-pub const DEFAULT_PRESET: &str = "daytona_beach_cyclic";
+pub const DEFAULT_PRESET: &str = "teaching_liquefaction";

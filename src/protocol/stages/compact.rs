@@ -276,13 +276,9 @@ impl Stage for Compact {
         )
     }
 
-    fn progress(&self, st: &CompactState, _rig: &Rig) -> f64 {
-        if self.mu_factor < 1.0 {
-            // Rungs down to the floor.
-            let start = self.mu_prep.unwrap_or(st.mu).max(MU_FLOOR);
-            let rungs = (MU_FLOOR / start).ln() / self.mu_factor.ln();
-            return (st.lowered as f64 / (rungs + 1.0)).min(1.0);
-        }
-        st.cycles as f64 / (self.max_cycles as f64 + 1.0)
+    fn progress(&self, _st: &CompactState, _rig: &Rig) -> Option<f64> {
+        // It ends when the void ratio is reached, after an unknown number
+        // of rungs or cycles.
+        None
     }
 }

@@ -6,7 +6,6 @@
 use super::{check, check_steps, check_stress, check_ubf, Stage};
 use crate::error::InputError;
 use crate::math::Real;
-use crate::measure;
 use crate::protocol::events::RunEvent;
 use crate::protocol::rig::{stage_err, Rig};
 use crate::protocol::run::RunError;
@@ -48,6 +47,10 @@ impl Default for Consolidate {
 pub struct ConsolidateState {
     /// Stress of the current increment (Pa).
     pub target: Real,
+    /// Reached by hand and held there until the next increment is asked
+    /// for ([`Consolidate::raise`]).
+    #[serde(default)]
+    pub held: bool,
 }
 
 /// The equilibrium and servo fields shared by consolidate and compact.
@@ -73,6 +76,20 @@ pub(crate) fn servo_checks(
         "must be finite and > 0 (m/s)",
     )?;
     check_steps(&f("max_steps"), max_steps)
+}
+
+impl Consolidate {
+    /// The target after the one being held.
+    fn next_target(&self, st: &ConsolidateState) -> Real {
+        (st.target + self.increment).min(self.p0)
+    }
+
+    /// Starts the next increment: the servo's target rises by `increment`.
+    pub fn raise(&self, st: &mut ConsolidateState, rig: &mut Rig) {
+        st.held = false;
+        st.target = self.next_target(st);
+        rig.set_servo(st.target, self.max_speed);
+    }
 }
 
 impl Stage for Consolidate {
@@ -102,6 +119,10 @@ impl Stage for Consolidate {
     }
 
     fn check(&self, st: &mut ConsolidateState, rig: &mut Rig) -> Result<bool, RunError> {
+        if st.held {
+            // Stepped by hand while waiting: the walls hold this increment.
+            return Ok(false);
+        }
         if rig.at_equilibrium(st.target, self.tolerance, self.ubf) {
             if st.target >= self.p0 {
                 rig.d.p0 = self.p0;
@@ -113,10 +134,11 @@ impl Stage for Consolidate {
                 e: rig.void_ratio(),
             });
             rig.record(Self::NAME);
-            st.target = (st.target + self.increment).min(self.p0);
-            rig.set_servo(st.target, self.max_speed);
             if rig.d.by_hand {
+                st.held = true;
                 rig.d.paused = true;
+            } else {
+                self.raise(st, rig);
             }
         }
         if rig.d.stage_steps >= self.max_steps {
@@ -131,11 +153,11 @@ impl Stage for Consolidate {
     fn describe(&self, st: Option<&ConsolidateState>, rig: &Rig) -> String {
         let kpa = |x: Real| x / 1e3;
         match st {
-            Some(st) if rig.d.paused => format!(
+            Some(st) if st.held => format!(
                 "next increment: servo walls from {:.0} to {:.0} kPa of {:.0}, held until \
                  within {:.1} % and UBF < {:.0e} (press i)",
-                kpa(st.target - self.increment),
                 kpa(st.target),
+                kpa(self.next_target(st)),
                 kpa(self.p0),
                 self.tolerance * 100.0,
                 self.ubf
@@ -164,7 +186,8 @@ impl Stage for Consolidate {
         }
     }
 
-    fn progress(&self, _st: &ConsolidateState, rig: &Rig) -> f64 {
-        measure::wall_stresses(&rig.sim).map_or(0.0, |s| s.iter().sum::<Real>() / 4.0 / self.p0)
+    fn progress(&self, _st: &ConsolidateState, _rig: &Rig) -> Option<f64> {
+        // It ends at an equilibrium, after an unknown number of steps.
+        None
     }
 }

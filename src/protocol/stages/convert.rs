@@ -58,7 +58,7 @@ impl Stage for Convert {
         "converting circles to the material's grain shapes".into()
     }
 
-    fn progress(&self, _st: &(), _rig: &Rig) -> f64 {
-        0.0
+    fn progress(&self, _st: &(), _rig: &Rig) -> Option<f64> {
+        None
     }
 }

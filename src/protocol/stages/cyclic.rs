@@ -139,8 +139,9 @@ impl Stage for Cyclic {
         )
     }
 
-    fn progress(&self, _st: &CyclicState, rig: &Rig) -> f64 {
-        rig.d.loading.cycles() / self.max_cycles
+    fn progress(&self, _st: &CyclicState, rig: &Rig) -> Option<f64> {
+        // Of the most cycles it can run: liquefaction may end it sooner.
+        Some(rig.d.loading.cycles() / self.max_cycles)
     }
 }
 

@@ -91,7 +91,9 @@ impl Stage for Grow {
         )
     }
 
-    fn progress(&self, st: &GrowState, _rig: &Rig) -> f64 {
-        (st.level as f64 + st.level_steps as f64 / self.relax_steps as f64) / self.steps as f64
+    fn progress(&self, st: &GrowState, _rig: &Rig) -> Option<f64> {
+        Some(
+            (st.level as f64 + st.level_steps as f64 / self.relax_steps as f64) / self.steps as f64,
+        )
     }
 }

@@ -71,8 +71,10 @@ pub trait Stage {
     /// `None` for a stage still to come.
     fn describe(&self, st: Option<&Self::State>, rig: &Rig) -> String;
 
-    /// A rough fraction done, for progress bars.
-    fn progress(&self, st: &Self::State, rig: &Rig) -> f64;
+    /// The fraction done of a known amount of work (strain, cycles, steps),
+    /// for progress bars; `None` for a stage that ends on a condition
+    /// (an equilibrium, a void ratio), whose end cannot be foreseen.
+    fn progress(&self, st: &Self::State, rig: &Rig) -> Option<f64>;
 }
 
 /// Checks that `v` is finite and `ok`; else an out-of-range error.
@@ -183,12 +185,12 @@ macro_rules! stages {
                 }
             }
 
-            /// A rough fraction of the stage done.
-            pub fn progress(&self, st: &StageState, rig: &Rig) -> f64 {
+            /// The fraction of the stage done, if it can be known ([`Stage::progress`]).
+            pub fn progress(&self, st: &StageState, rig: &Rig) -> Option<f64> {
                 match (self, st) {
                     $( (StageSpec::$variant(s), StageState::$variant(st)) => s.progress(st, rig), )*
                     #[allow(unreachable_patterns)]
-                    _ => 0.0,
+                    _ => None,
                 }
             }
         }

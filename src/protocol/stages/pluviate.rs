@@ -103,8 +103,9 @@ impl Stage for Pluviate {
         format!("pluviation: grains fall until UBF < {:.0e}", self.ubf)
     }
 
-    fn progress(&self, _st: &PluviateState, rig: &Rig) -> f64 {
-        rig.d.stage_steps as f64 / self.max_steps as f64
+    fn progress(&self, _st: &PluviateState, _rig: &Rig) -> Option<f64> {
+        // The grains settle when they settle: no known end.
+        None
     }
 }
 

@@ -121,11 +121,12 @@ impl Stage for Relax {
         }
     }
 
-    fn progress(&self, st: &RelaxState, rig: &Rig) -> f64 {
+    fn progress(&self, st: &RelaxState, rig: &Rig) -> Option<f64> {
         match (self.steps, self.time) {
-            (Some(n), _) => rig.d.stage_steps as f64 / n as f64,
-            (_, Some(t)) => (rig.total_time() - st.t0) / t,
-            _ => rig.d.stage_steps as f64 / self.max_steps as f64,
+            (Some(n), _) => Some(rig.d.stage_steps as f64 / n as f64),
+            (_, Some(t)) => Some((rig.total_time() - st.t0) / t),
+            // Until the unbalanced force is small: no known end.
+            _ => None,
         }
     }
 }

@@ -106,7 +106,7 @@ impl Stage for Strain {
         }
     }
 
-    fn progress(&self, _st: &(), rig: &Rig) -> f64 {
-        self.reached(rig) / self.target()
+    fn progress(&self, _st: &(), rig: &Rig) -> Option<f64> {
+        Some(self.reached(rig) / self.target())
     }
 }

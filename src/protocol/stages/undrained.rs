@@ -195,7 +195,7 @@ impl Stage for Undrained {
         )
     }
 
-    fn progress(&self, st: &UndrainedState, _rig: &Rig) -> f64 {
-        st.result.end.gamma.abs() / self.strain
+    fn progress(&self, st: &UndrainedState, _rig: &Rig) -> Option<f64> {
+        Some(st.result.end.gamma.abs() / self.strain)
     }
 }
