@@ -138,7 +138,7 @@ pub enum ShapesAction {
         #[arg(long)]
         into: Option<String>,
     },
-    /// Draw a material's grains with their disks as SVG (the paper's Fig. 1).
+    /// Draw a material's grains with their disks as SVG, and as PNG beside it (the paper's Fig. 1).
     Svg {
         /// Material key.
         material: String,

@@ -114,11 +114,12 @@ fn report_has_a_row_per_setting_and_names_unstable_ones() {
     let csv = report::csv(&s);
     assert_eq!(csv.lines().count(), 3);
     assert_eq!(csv.lines().next().unwrap(), "setting,wall_s,a,b");
-    let svg = report::svg(&s);
-    assert!(svg.starts_with("<svg") && svg.contains("log10 wall time"));
+    let fig = report::figure(&s).unwrap();
+    assert!(fig.svg.starts_with("<svg") && fig.svg.contains("wall time (s)"));
+    assert!(!fig.svg.contains("log10"), "log axes, not log10 values");
     let dir = tempfile::tempdir().unwrap();
     report::write(dir.path(), &[s], "header").unwrap();
-    for f in ["accuracy.md", "demo.csv", "demo.svg"] {
+    for f in ["accuracy.md", "demo.csv", "demo.svg", "demo.png"] {
         assert!(dir.path().join(f).exists(), "{f}");
     }
 }

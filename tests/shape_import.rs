@@ -224,5 +224,7 @@ fn list_show_and_svg_work_on_the_built_in_library() {
     );
     assert!(out.status.success());
     let text = std::fs::read_to_string(&svg).unwrap();
-    assert!(text.starts_with("<svg") && text.matches("<polygon").count() == 32);
+    // One closed outline per grain, and its PNG beside it.
+    assert!(text.starts_with("<svg") && text.matches("<polyline").count() == 32);
+    assert!(d.join("ottawa.png").exists());
 }

@@ -86,12 +86,9 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
                 assert!(p.join(f).exists(), "{} lacks {f}", p.display());
             }
             let cyclic = p.to_string_lossy().contains("_csr");
-            assert_eq!(
-                p.join("stress_path.svg").exists(),
-                cyclic,
-                "{}",
-                p.display()
-            );
+            for f in ["stress_path.svg", "stress_path.png", "ru_gamma.png"] {
+                assert_eq!(p.join(f).exists(), cyclic, "{} {f}", p.display());
+            }
         }
     }
     let again = grainlab(&[
@@ -129,6 +126,7 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
     assert_eq!(a, b, "shard + merge equals the unsharded sweep");
     assert_eq!(a.lines().count(), 5);
     assert!(s1.join("csr_n_compaction.svg").exists());
+    assert!(s1.join("csr_n_compaction.png").exists());
     let seeds: Vec<&str> = a
         .lines()
         .skip(1)

@@ -2,14 +2,10 @@
 //! `STUDY.csv`, and `STUDY.svg`, error against wall time on log–log axes.
 
 use super::Study;
-use crate::io::figures::{plot, Series};
+use crate::io::figures::{self, marker, render, Axis, Figure, Look, Plot, Series, COLOURS};
 use crate::io::output::write_atomic;
 use std::fmt::Write as _;
 use std::path::Path;
-
-const COLOURS: [&str; 6] = [
-    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
-];
 
 fn cell(v: f64) -> String {
     if v.is_nan() {
@@ -69,7 +65,7 @@ pub fn csv(s: &Study) -> String {
 /// quantity and per group of settings (the setting's first word, e.g. the
 /// bound), in order of wall time; zero, unstable and missing values and
 /// the noise floor are left out.
-pub fn svg(s: &Study) -> String {
+pub fn figure(s: &Study) -> Result<Figure, String> {
     let mut groups: Vec<&str> = Vec::new();
     for r in &s.rows {
         let g = r.setting.split_whitespace().next().unwrap_or("");
@@ -105,22 +101,24 @@ pub fn svg(s: &Study) -> String {
                 r.setting.split_whitespace().next() == Some(g) && !r.setting.contains("noise")
             })
             .filter(|r| r.wall_s > 0.0 && r.values[q] > 0.0 && r.values[q].is_finite())
-            .map(|r| (r.wall_s.log10(), r.values[q].log10()))
+            .map(|r| (r.wall_s, r.values[q]))
             .collect();
         points.sort_by(|a, b| a.0.total_cmp(&b.0));
         series.push(Series {
-            name: &names[k],
+            name: names[k].clone(),
             points,
             colour: COLOURS[k % COLOURS.len()],
+            look: Look::LineMarkers(marker(k)),
         });
     }
-    plot(
-        &format!("{}: error against wall time", s.title),
-        "log10 wall time (s)",
-        "log10 error",
-        &series,
-        &[],
-    )
+    let plot = Plot {
+        title: format!("{}: error against wall time", s.title),
+        x: Axis::log("wall time (s)"),
+        y: Axis::log("relative error (–)"),
+        series,
+        notes: vec!["each point one setting; faster settings to the left".into()],
+    };
+    render(&plot, (900, 560))
 }
 
 /// Writes the whole report into `dir`.
@@ -131,7 +129,8 @@ pub fn write(dir: &Path, studies: &[Study], header: &str) -> std::io::Result<()>
         md.push_str(&markdown(s));
         md.push('\n');
         write_atomic(&dir.join(format!("{}.csv", s.key)), &csv(s))?;
-        write_atomic(&dir.join(format!("{}.svg", s.key)), &svg(s))?;
+        let fig = figure(s).map_err(std::io::Error::other)?;
+        figures::write(dir, s.key, &fig)?;
     }
     write_atomic(&dir.join("accuracy.md"), &md)
 }

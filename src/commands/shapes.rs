@@ -3,11 +3,11 @@
 use super::Fail;
 use crate::cli::ShapesAction;
 use grainlab::geometry::Outline;
-use grainlab::io::output::write_atomic;
+use grainlab::io::output::{write_atomic, write_atomic_bytes};
 use grainlab::model::clump::union_moments;
 use grainlab::shapes::fit::{fit, FitParams, Method};
 use grainlab::shapes::library::{self, GrainRecord, MaterialFile};
-use grainlab::shapes::{draw, image, svg};
+use grainlab::shapes::{draw, gallery, image};
 use std::path::Path;
 
 fn mean_sd(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
@@ -144,15 +144,17 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
         ShapesAction::Svg { material, output } => {
             let f = library::load(&dir, &material)?;
             let grains: Vec<&GrainRecord> = f.grains.iter().collect();
-            let text = svg::grains_svg(
+            let fig = gallery::gallery(
                 &format!("{} — {} grains", f.material, grains.len()),
                 &grains,
                 8,
-                140.0,
-            );
-            write_atomic(&output, &text)
+            )
+            .map_err(Fail::Run)?;
+            let png = output.with_extension("png");
+            write_atomic(&output, &fig.svg)
+                .and_then(|()| write_atomic_bytes(&png, &fig.png))
                 .map_err(|e| Fail::Run(format!("{}: {e}", output.display())))?;
-            println!("wrote {}", output.display());
+            println!("wrote {} and {}", output.display(), png.display());
         }
         ShapesAction::Regenerate => {
             std::fs::create_dir_all(&dir)

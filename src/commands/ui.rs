@@ -97,56 +97,85 @@ fn bench(mut cfg: WorkerConfig, seconds: f64) -> Result<(), Fail> {
     );
     let material = cfg.preset.material(&cfg.library)?;
     let restore = || Run::restore(start.clone(), material.clone());
-    // Headless.
-    let mut run = restore()?;
-    let (t, s0) = (Instant::now(), run.total_steps());
-    while t.elapsed().as_secs_f64() < seconds {
-        match run.advance(1000).map_err(|e| Fail::Run(e.to_string()))? {
-            grainlab::protocol::Status::Running => {}
-            _ => break,
+    // Rounds of the three windows, each from the same state, so that a
+    // machine whose load changes during the bench shows it as spread
+    // between rounds instead of as a bias of one mode. Every rate is the
+    // steps done over the window's wall time.
+    const ROUNDS: usize = 3;
+    let mut rates = [[0.0; ROUNDS]; 3];
+    let mut bytes_per_s = [[0.0; ROUNDS]; 2];
+    let mut frames = [[0u64; ROUNDS]; 2];
+    for r in 0..ROUNDS {
+        let mut run = restore()?;
+        let (t, s0) = (Instant::now(), run.total_steps());
+        while t.elapsed().as_secs_f64() < seconds {
+            match run.advance(1000).map_err(|e| Fail::Run(e.to_string()))? {
+                grainlab::protocol::Status::Running => {}
+                _ => break,
+            }
+        }
+        rates[0][r] = (run.total_steps() - s0) as f64 / t.elapsed().as_secs_f64();
+        for (k, chains) in [false, true].into_iter().enumerate() {
+            let run = restore()?;
+            let mut c = cfg.clone();
+            c.chains = chains;
+            c.paused = false;
+            let out = Counting::new(std::io::sink());
+            let bytes = out.bytes.clone();
+            let mut terminal = Terminal::with_options(
+                CrosstermBackend::new(out),
+                TerminalOptions {
+                    viewport: Viewport::Fixed(Rect::new(0, 0, 120, 40)),
+                },
+            )
+            .map_err(|e| Fail::Run(e.to_string()))?;
+            let mut app = App::new(true, chains);
+            let t = Instant::now();
+            let handle = live::spawn_on(c, Some(run));
+            frames[k][r] = console::frame_loop(
+                &mut terminal,
+                &handle,
+                &mut app,
+                cfg.fps,
+                Some(t + Duration::from_secs_f64(seconds)),
+                |wait| {
+                    std::thread::sleep(wait);
+                    Ok(None)
+                },
+            )
+            .map_err(|e| Fail::Run(e.to_string()))?;
+            let stats = handle.finish().map_err(Fail::Run)?;
+            let secs = t.elapsed().as_secs_f64();
+            rates[k + 1][r] = stats.steps as f64 / secs;
+            bytes_per_s[k][r] = bytes.load(std::sync::atomic::Ordering::Relaxed) as f64 / secs;
         }
     }
-    let headless = (run.total_steps() - s0) as f64 / t.elapsed().as_secs_f64();
-    println!("headless:               {headless:>10.0} steps/s");
-    for chains in [false, true] {
-        let run = restore()?;
-        let mut c = cfg.clone();
-        c.chains = chains;
-        c.paused = false;
-        let handle = live::spawn_on(c, Some(run));
-        let out = Counting::new(std::io::sink());
-        let bytes = out.bytes.clone();
-        let mut terminal = Terminal::with_options(
-            CrosstermBackend::new(out),
-            TerminalOptions {
-                viewport: Viewport::Fixed(Rect::new(0, 0, 120, 40)),
-            },
-        )
-        .map_err(|e| Fail::Run(e.to_string()))?;
-        let mut app = App::new(true, chains);
-        let t = Instant::now();
-        let frames = console::frame_loop(
-            &mut terminal,
-            &handle,
-            &mut app,
-            cfg.fps,
-            Some(t + Duration::from_secs_f64(seconds)),
-            |wait| {
-                std::thread::sleep(wait);
-                Ok(None)
-            },
-        )
-        .map_err(|e| Fail::Run(e.to_string()))?;
-        let secs = t.elapsed().as_secs_f64();
-        let stats = handle.finish().map_err(Fail::Run)?;
-        let b = bytes.load(std::sync::atomic::Ordering::Relaxed) as f64 / secs;
+    let range = |x: &[f64]| {
+        let lo = x.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = x.iter().copied().fold(0.0, f64::max);
+        (lo, hi)
+    };
+    let (lo, hi) = range(&rates[0]);
+    println!(
+        "{ROUNDS} rounds of {seconds} s windows from the same state; rates are steps over wall time"
+    );
+    println!("headless:          {lo:>8.0}–{hi:<8.0} steps/s");
+    for (k, name) in ["console", "console + chains"].into_iter().enumerate() {
+        // Each round's console window against that round's headless one.
+        let ratio: Vec<f64> = (0..ROUNDS)
+            .map(|r| 100.0 * rates[k + 1][r] / rates[0][r])
+            .collect();
+        let (rl, rh) = range(&ratio);
+        let (bl, bh) = range(&bytes_per_s[k]);
+        let (fl, fh) = (
+            frames[k].iter().min().copied().unwrap_or(0),
+            frames[k].iter().max().copied().unwrap_or(0),
+        );
         println!(
-            "console{}: {:>10.0} steps/s ({:.1} % of headless), {frames} frames at {} fps, {:.1} KB/s",
-            if chains { " + chains" } else { "         " },
-            stats.steps_per_s(),
-            100.0 * stats.steps_per_s() / headless,
+            "{name:<17}: {rl:.1}–{rh:.1} % of headless, {fl}–{fh} frames at {} fps, {:.1}–{:.1} KB/s",
             cfg.fps,
-            b / 1e3
+            bl / 1e3,
+            bh / 1e3
         );
     }
     Ok(())

@@ -1,10 +1,9 @@
 //! Run outputs, each written atomically (a temporary file, then renamed):
 //! `history.csv` (SPEC §7), `summary.json`, the final state
 //! (`final_state.json`, a resumable checkpoint, and `final_packing.csv` with
-//! its `.box`), `sample.svg` with force chains (thickness ∝ force, the
-//! paper's Fig. 8) and, on request, `final.vtk` for ParaView.
+//! its `.box`) and, on request, `final.vtk` for ParaView. The figures are
+//! in [`super::figures`].
 
-use crate::math::Real;
 use crate::model::WallSide;
 use crate::protocol::{history, Run};
 use crate::sim::Simulation;
@@ -13,11 +12,16 @@ use std::path::Path;
 
 /// Writes `text` to `path` atomically.
 pub fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
+    write_atomic_bytes(path, text.as_bytes())
+}
+
+/// Writes `bytes` to `path` atomically.
+pub fn write_atomic_bytes(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let tmp = path.with_extension(format!(
         "{}.tmp",
         path.extension().and_then(|e| e.to_str()).unwrap_or("")
     ));
-    std::fs::write(&tmp, text)?;
+    std::fs::write(&tmp, bytes)?;
     std::fs::rename(&tmp, path)
 }
 
@@ -42,74 +46,6 @@ pub fn packing_csv(sim: &Simulation) -> (String, Option<String>) {
         .walls()
         .map(|w| format!("{} {} {} {}\n", w.pos[0], w.pos[1], w.pos[2], w.pos[3]));
     (s, bx)
-}
-
-/// The sample as SVG: grains (their disks), walls and force chains, each
-/// grain–grain contact a line between the two grain centres through the
-/// contact point, as thick as its force relative to the strongest.
-pub fn sample_svg(sim: &Simulation, title: &str) -> String {
-    let (w, h) = sim.walls().map_or((1.0, 1.0), |w| (w.width(), w.height()));
-    let (x0, y0) = sim.walls().map_or((0.0, 0.0), |w| (w.pos[0], w.pos[2]));
-    let px = 640.0 / w.max(h);
-    let (sw, sh) = (w * px + 20.0, h * px + 40.0);
-    let tx = |x: Real| 10.0 + (x - x0) * px;
-    let ty = |y: Real| 30.0 + (h - (y - y0)) * px;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{sw:.0}" height="{sh:.0}" viewBox="0 0 {sw:.0} {sh:.0}">"#
-    );
-    let _ = writeln!(
-        s,
-        r#"<rect width="100%" height="100%" fill="white"/><text x="10" y="20" font-family="sans-serif" font-size="13">{}</text>"#,
-        title.replace('&', "&amp;").replace('<', "&lt;")
-    );
-    let _ = writeln!(
-        s,
-        r##"<rect x="10" y="30" width="{:.2}" height="{:.2}" fill="none" stroke="#333" stroke-width="2"/>"##,
-        w * px,
-        h * px
-    );
-    let kin = &sim.disks().kin;
-    for d in kin {
-        let _ = writeln!(
-            s,
-            r##"<circle cx="{:.2}" cy="{:.2}" r="{:.2}" fill="#d9c9a3" fill-opacity="0.55" stroke="#a08a5a" stroke-width="0.4"/>"##,
-            tx(d.p.x),
-            ty(d.p.y),
-            d.r * px
-        );
-    }
-    let contacts: Vec<_> = sim.pair_contacts().collect();
-    let fmax = contacts
-        .iter()
-        .map(|c| c.force_on_a.norm())
-        .fold(0.0, Real::max)
-        .max(1e-300);
-    let states = &sim.grains().state;
-    for c in &contacts {
-        let f = c.force_on_a.norm() / fmax;
-        if f < 0.05 {
-            continue;
-        }
-        let (a, b) = (
-            states[c.grain_a as usize].pos,
-            states[c.grain_b as usize].pos,
-        );
-        let _ = writeln!(
-            s,
-            r##"<polyline points="{:.2},{:.2} {:.2},{:.2} {:.2},{:.2}" fill="none" stroke="#b0202a" stroke-opacity="0.85" stroke-width="{:.2}"/>"##,
-            tx(a.x),
-            ty(a.y),
-            tx(c.point.x),
-            ty(c.point.y),
-            tx(b.x),
-            ty(b.y),
-            0.3 + 4.0 * f
-        );
-    }
-    s.push_str("</svg>\n");
-    s
 }
 
 /// Legacy VTK polydata: disks as points (radius, grain), grain–grain

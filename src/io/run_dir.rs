@@ -5,9 +5,10 @@
 //!
 //! Files: `preset.toml` (when given), `history.csv`, `final_state.json` (a
 //! resumable checkpoint; also as `checkpoint.json` when asked),
-//! `final_packing.csv` and its `.box`, `sample.svg` and `final.vtk` when the
-//! preset asks, the cyclic figures `stress_path.svg` and `ru_gamma.svg`
-//! when the run has a cyclic stage, then `summary.json`.
+//! `final_packing.csv` and its `.box`, `sample.{svg,png}` and `final.vtk`
+//! when the preset asks, the cyclic figures `stress_path.{svg,png}` and
+//! `ru_gamma.{svg,png}` when the run has a cyclic stage, then
+//! `summary.json`.
 
 use super::figures;
 use super::output::{self, write_atomic};
@@ -75,26 +76,32 @@ pub fn write(dir: &Path, run: &Run, label: RunLabel, extras: Extras) -> Result<(
     if let Some(b) = bx {
         io("final_packing.box", &b)?;
     }
+    let figure = |name: &str, fig: Result<figures::Figure, String>| {
+        fig.and_then(|f| {
+            figures::write(dir, name, &f).map_err(|e| format!("{}: {e}", dir.join(name).display()))
+        })
+    };
     if extras.svg {
-        io("sample.svg", &output::sample_svg(run.sim(), label.name))?;
+        figure("sample", figures::sample::sample(run.sim(), label.name))?;
     }
     if extras.vtk {
         io("final.vtk", &output::vtk(run.sim()))?;
     }
     if let Some(c) = run.cyclic_stage() {
-        io(
-            "stress_path.svg",
-            &figures::stress_path(
+        figure(
+            "stress_path",
+            figures::stress_path(
                 run.history(),
                 &format!("{} — effective stress path", label.name),
                 run.p0(),
             ),
         )?;
-        io(
-            "ru_gamma.svg",
-            &figures::ru_gamma(
+        figure(
+            "ru_gamma",
+            figures::ru_gamma(
                 run.history(),
                 &format!("{} — R_u and shear strain", label.name),
+                run.p0(),
                 c.ru_limit,
                 c.strain_limit,
             ),

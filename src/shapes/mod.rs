@@ -5,7 +5,7 @@
 pub mod descriptors;
 pub mod draw;
 pub mod fit;
+pub mod gallery;
 pub mod generate;
 pub mod image;
 pub mod library;
-pub mod svg;

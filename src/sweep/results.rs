@@ -3,7 +3,7 @@
 //! of the same samples beside each curve), `undrained.csv` and the CSR–N
 //! figures written from them.
 
-use crate::io::figures::{plot, Series};
+use crate::io::figures::{self, Axis, Look, Plot, Series};
 use crate::io::output::write_atomic;
 use crate::io::preset::Preset;
 use crate::math::Real;
@@ -176,50 +176,84 @@ pub fn write_results(results: &Results, into: &Path) -> std::io::Result<()> {
         &into.join("undrained.csv"),
         &undrained_csv(&results.undrained),
     )?;
-    let colours = [
-        "#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02",
-    ];
     let mut preps: Vec<&str> = outcomes.iter().map(|o| o.preparation.as_str()).collect();
     preps.sort();
     preps.dedup();
     for prep in preps {
-        let mut mats: Vec<&str> = outcomes
-            .iter()
-            .filter(|o| o.preparation == prep)
-            .map(|o| o.material.as_str())
-            .collect();
-        mats.sort();
-        mats.dedup();
-        let series: Vec<Series> = mats
-            .iter()
-            .enumerate()
-            .map(|(k, m)| Series {
-                name: m,
-                // log10 N (at least half a cycle); runs without liquefaction are left out.
-                points: outcomes
-                    .iter()
-                    .filter(|o| {
-                        o.preparation == prep
-                            && o.material == *m
-                            && (o.criterion == "R_u" || o.criterion == "strain")
-                    })
-                    .map(|o| (o.n.max(0.5).log10(), o.csr))
-                    .collect(),
-                colour: colours[k % colours.len()],
-            })
-            .collect();
-        write_atomic(
-            &into.join(format!("csr_n_{prep}.svg")),
-            &plot(
-                &format!("CSR against cycles to liquefaction — {prep}"),
-                "log10 N (cycles)",
-                "CSR",
-                &series,
-                &[],
-            ),
-        )?;
+        let fig = csr_n_figure(outcomes, prep).map_err(std::io::Error::other)?;
+        figures::write(into, &format!("csr_n_{prep}"), &fig)?;
     }
     Ok(())
+}
+
+/// N drawn for a test that liquefied before the first reversal (N = 0),
+/// which a log axis cannot show.
+const N_ZERO_AT: f64 = 0.25;
+
+/// CSR against N of one preparation: a marker per liquefied test, an
+/// arrow at the last cycle for each that ran out.
+fn csr_n_figure(outcomes: &[Outcome], prep: &str) -> Result<figures::Figure, String> {
+    let mut mats: Vec<&str> = outcomes
+        .iter()
+        .filter(|o| o.preparation == prep)
+        .map(|o| o.material.as_str())
+        .collect();
+    mats.sort();
+    mats.dedup();
+    let mut series = Vec::new();
+    fn of<'a>(
+        outcomes: &'a [Outcome],
+        prep: &'a str,
+        m: &'a str,
+    ) -> impl Iterator<Item = &'a Outcome> + 'a {
+        outcomes
+            .iter()
+            .filter(move |o| o.preparation == prep && o.material == m)
+    }
+    for (k, m) in mats.iter().enumerate() {
+        series.push(Series {
+            name: m.to_string(),
+            points: of(outcomes, prep, m)
+                .filter(|o| liquefied(o))
+                .map(|o| (o.n.max(N_ZERO_AT), o.csr))
+                .collect(),
+            colour: figures::COLOURS[k % figures::COLOURS.len()],
+            look: Look::Markers(figures::marker(k)),
+        });
+    }
+    for (k, m) in mats.iter().enumerate() {
+        let out: Vec<(f64, f64)> = of(outcomes, prep, m)
+            .filter(|o| o.criterion == "none")
+            .map(|o| (o.n.max(N_ZERO_AT), o.csr))
+            .collect();
+        if !out.is_empty() {
+            series.push(Series {
+                name: String::new(),
+                points: out,
+                colour: figures::COLOURS[k % figures::COLOURS.len()],
+                look: Look::RunOut,
+            });
+        }
+    }
+    let nmax = outcomes.iter().map(|o| o.n).fold(1.0, f64::max);
+    series.push(Series {
+        name: format!("no liquefaction in {nmax:.0} cycles"),
+        points: Vec::new(),
+        colour: figures::COLOURS[6],
+        look: Look::RunOut,
+    });
+    let csr_max = outcomes.iter().map(|o| o.csr).fold(0.0, f64::max);
+    let plot = Plot {
+        title: format!("CSR against cycles to liquefaction — {prep}"),
+        x: Axis::log("cycles to liquefaction N").range(0.1, 10f64.powf((1.5 * nmax).log10().ceil())),
+        y: Axis::linear("CSR = τ_cyc / p0' (–)").range(0.0, 1.15 * csr_max.max(1e-3)),
+        series,
+        notes: vec![
+            format!("liquefaction: R_u ≥ 0.9 or |γ| > 15 %; N = 0 (before the first reversal) drawn at {N_ZERO_AT}"),
+            "one point per seed".into(),
+        ],
+    };
+    figures::render(&plot, (900, 560))
 }
 
 /// Whether an outcome liquefied (by either criterion).
