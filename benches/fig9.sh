@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The paper's Fig. 9 pair: Ottawa Rounded compacted at CSR 0.05 and Daytona
 # Beach compacted at CSR 0.16 (the default preset), each with every seed,
-# two at a time. Copies seed 1's stress path and R_u figures to
+# two at a time. Copies seed 1's stress path and R_u figures (PNG) to
 # figures/fig9/ and prints, per run, the void ratio cycling began at, the
 # cycles to liquefaction, and R_u at the end of each cycle.
 # usage: benches/fig9.sh [OUT_DIR] [SEEDS]
@@ -23,8 +23,8 @@ printf '%s\n' "${jobs[@]}" | xargs -P 2 -I{} sh -c "'$bin' run '$out/presets/{}.
 echo "$(( $(date +%s) - t0 )) s for ${#jobs[@]} runs, two at a time"
 first=${seeds%% *}
 for p in ottawa_rounded_cyclic daytona_beach_cyclic; do
-  cp "$out/${p}_$first/stress_path.svg" "$here/figures/fig9/${p}_stress_path.svg"
-  cp "$out/${p}_$first/ru_gamma.svg" "$here/figures/fig9/${p}_ru_gamma.svg"
+  cp "$out/${p}_$first/stress_path.png" "$here/figures/fig9/${p}_stress_path.png"
+  cp "$out/${p}_$first/ru_gamma.png" "$here/figures/fig9/${p}_ru_gamma.png"
 done
 python3 - "$out" "$seeds" <<'PY'
 import csv, json, sys
