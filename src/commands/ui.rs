@@ -99,23 +99,30 @@ fn bench(mut cfg: WorkerConfig, seconds: f64) -> Result<(), Fail> {
     let restore = || Run::restore(start.clone(), material.clone());
     // Rounds of the three windows, each from the same state, so that a
     // machine whose load changes during the bench shows it as spread
-    // between rounds instead of as a bias of one mode. Every rate is the
-    // steps done over the window's wall time.
-    const ROUNDS: usize = 3;
+    // between rounds instead of as a bias of one mode; each compared with
+    // its own round's headless window. Every rate is the steps done over
+    // the window's wall time.
+    const ROUNDS: usize = 5;
     let mut rates = [[0.0; ROUNDS]; 3];
     let mut bytes_per_s = [[0.0; ROUNDS]; 2];
     let mut frames = [[0u64; ROUNDS]; 2];
     for r in 0..ROUNDS {
-        let mut run = restore()?;
-        let (t, s0) = (Instant::now(), run.total_steps());
-        while t.elapsed().as_secs_f64() < seconds {
-            match run.advance(1000).map_err(|e| Fail::Run(e.to_string()))? {
-                grainlab::protocol::Status::Running => {}
-                _ => break,
+        // Each round in another order, so that a drift of the machine
+        // within a round favours no mode.
+        for m in (0..3).map(|k| (k + r) % 3) {
+            if m == 0 {
+                let mut run = restore()?;
+                let (t, s0) = (Instant::now(), run.total_steps());
+                while t.elapsed().as_secs_f64() < seconds {
+                    match run.advance(1000).map_err(|e| Fail::Run(e.to_string()))? {
+                        grainlab::protocol::Status::Running => {}
+                        _ => break,
+                    }
+                }
+                rates[0][r] = (run.total_steps() - s0) as f64 / t.elapsed().as_secs_f64();
+                continue;
             }
-        }
-        rates[0][r] = (run.total_steps() - s0) as f64 / t.elapsed().as_secs_f64();
-        for (k, chains) in [false, true].into_iter().enumerate() {
+            let (k, chains) = (m - 1, m == 2);
             let run = restore()?;
             let mut c = cfg.clone();
             c.chains = chains;
@@ -155,6 +162,11 @@ fn bench(mut cfg: WorkerConfig, seconds: f64) -> Result<(), Fail> {
         let hi = x.iter().copied().fold(0.0, f64::max);
         (lo, hi)
     };
+    let median = |x: &[f64]| {
+        let mut v = x.to_vec();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
     let (lo, hi) = range(&rates[0]);
     println!(
         "{ROUNDS} rounds of {seconds} s windows from the same state; rates are steps over wall time"
@@ -166,13 +178,14 @@ fn bench(mut cfg: WorkerConfig, seconds: f64) -> Result<(), Fail> {
             .map(|r| 100.0 * rates[k + 1][r] / rates[0][r])
             .collect();
         let (rl, rh) = range(&ratio);
+        let rm = median(&ratio);
         let (bl, bh) = range(&bytes_per_s[k]);
         let (fl, fh) = (
             frames[k].iter().min().copied().unwrap_or(0),
             frames[k].iter().max().copied().unwrap_or(0),
         );
         println!(
-            "{name:<17}: {rl:.1}–{rh:.1} % of headless, {fl}–{fh} frames at {} fps, {:.1}–{:.1} KB/s",
+            "{name:<17}: {rm:.1} % of headless (rounds {rl:.1}–{rh:.1} %), {fl}–{fh} frames at {} fps, {:.1}–{:.1} KB/s",
             cfg.fps,
             bl / 1e3,
             bh / 1e3
