@@ -265,3 +265,81 @@ fn shipped_sweeps_are_found_by_name() {
         "{err}"
     );
 }
+
+/// SIGINT stops a sweep: the job under way writes what it has (status
+/// "interrupted"), the results so far are written, and it exits 130 saying
+/// to rerun; the rerun runs what is left and ends with the csr_n.csv of an
+/// uninterrupted sweep.
+#[test]
+fn an_interrupted_sweep_goes_on_when_rerun() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let d = dir("int");
+    let sweep = d.join("sweep.toml");
+    std::fs::write(
+        &sweep,
+        SWEEP.replace("csr = [0.05, 0.3]", "csr = [0.05, 0.1, 0.2, 0.3]"),
+    )
+    .unwrap();
+    let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("shape_library");
+    let out = d.join("stopped");
+    let args = |o: &Path| {
+        vec![
+            "sweep".to_string(),
+            sweep.display().to_string(),
+            "--out".into(),
+            o.display().to_string(),
+            "--jobs".into(),
+            "1".into(),
+            "--library".into(),
+            lib.display().to_string(),
+        ]
+    };
+    let mut child = Command::new(env!("CARGO_BIN_EXE_grainlab"))
+        .args(args(&out))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut err = BufReader::new(child.stderr.take().unwrap());
+    let mut seen = String::new();
+    loop {
+        let mut line = String::new();
+        assert!(err.read_line(&mut line).unwrap() > 0, "{seen}");
+        seen.push_str(&line);
+        if line.starts_with("[1/") {
+            break;
+        }
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut err, &mut rest).unwrap();
+    let code = child.wait().unwrap().code();
+    assert_eq!(code, Some(130), "{seen}{rest}");
+    assert!(rest.contains("rerun the same command"), "{rest}");
+    let partial = std::fs::read_to_string(out.join("csr_n.csv")).unwrap();
+    let again = grainlab(
+        &args(&out)[..6]
+            .iter()
+            .map(String::as_str)
+            .collect::<Vec<_>>(),
+    );
+    assert!(again.contains("skipped"), "{again}");
+    let whole = d.join("whole");
+    grainlab(
+        &args(&whole)[..6]
+            .iter()
+            .map(String::as_str)
+            .collect::<Vec<_>>(),
+    );
+    let a = std::fs::read_to_string(out.join("csr_n.csv")).unwrap();
+    let b = std::fs::read_to_string(whole.join("csr_n.csv")).unwrap();
+    assert_eq!(
+        a, b,
+        "after the rerun, as if never stopped (partial: {partial})"
+    );
+}

@@ -2,6 +2,7 @@
 
 use super::Fail;
 use grainlab::shapes::library;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// `grainlab sweep`.
 pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
@@ -50,7 +51,23 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
             minutes(eta)
         );
     };
-    let (ran, skipped, failed) = sweep::run(&spec, &out, &lib, (shard.k, shard.n), jobs, &progress);
+    // SIGINT or SIGTERM: the jobs under way stop at their next chunk and
+    // write what they have (status "interrupted"); rerunning goes on.
+    static STOP: AtomicBool = AtomicBool::new(false);
+    let _ = ctrlc::set_handler(|| {
+        if STOP.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    });
+    let (ran, skipped, failed) = sweep::run(
+        &spec,
+        &out,
+        &lib,
+        (shard.k, shard.n),
+        jobs,
+        &progress,
+        &STOP,
+    );
     let outcomes = sweep::collect(std::slice::from_ref(&out));
     sweep::write_results(&outcomes, &out)
         .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))?;
@@ -60,6 +77,13 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
         t0.elapsed().as_secs_f64(),
         out.join("csr_n.csv").display()
     );
+    if STOP.load(Ordering::SeqCst) {
+        return Err(Fail::Interrupted(format!(
+            "interrupted; the finished jobs are kept in {} and the results so far \
+             written; rerun the same command to run the rest",
+            out.display()
+        )));
+    }
     if failed > 0 {
         return Err(Fail::Run(format!(
             "{failed} jobs failed; see their summary.json"

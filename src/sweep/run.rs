@@ -5,6 +5,7 @@ use super::{finished, Job, SweepSpec};
 use crate::io::run_dir::{self, Extras, RunLabel};
 use crate::protocol::{Run, Status};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The jobs that shear one prepared sample: those of the same material,
 /// preparation and seed, in the sweep's order.
@@ -28,7 +29,13 @@ pub fn by_sample(jobs: Vec<Job>) -> Vec<Vec<Job>> {
 /// bit for bit, as preparing it again for every job), each into
 /// `out/<key>` as a complete run directory, and tells `done` each job's
 /// outcome as it ends ([`outcome`]). Returns how many failed.
-pub fn run_sample(jobs: &[&Job], out: &Path, library: &Path, done: &Done<'_>) -> usize {
+pub fn run_sample(
+    jobs: &[&Job],
+    out: &Path,
+    library: &Path,
+    done: &Done<'_>,
+    stop: &AtomicBool,
+) -> usize {
     let Some(first) = jobs.first() else {
         return 0;
     };
@@ -46,16 +53,27 @@ pub fn run_sample(jobs: &[&Job], out: &Path, library: &Path, done: &Done<'_>) ->
     let at = prep.stages().len() - first.preset.stages.len();
     let mut prepared: Result<(), String> = Ok(());
     while prep.current() < at && prepared.is_ok() {
-        prepared = match prep.advance_stage() {
-            Ok(Status::WaitingForIncrement) => Err("waiting for a load increment by hand".into()),
-            Ok(_) => Ok(()),
-            Err(e) => Err(e.to_string()),
+        prepared = if stop.load(Ordering::SeqCst) {
+            Err(INTERRUPTED.into())
+        } else {
+            match prep.advance_in_stage(CHUNK) {
+                Ok(Status::WaitingForIncrement) => {
+                    Err("waiting for a load increment by hand".into())
+                }
+                Ok(_) => Ok(()),
+                Err(e) => Err(e.to_string()),
+            }
         };
     }
     let prep_s = t0.elapsed().as_secs_f64();
     if let Err(e) = prepared {
-        // Every job failed with its sample: each directory says so.
-        let status = format!("failed: {e}");
+        // Every job failed (or stopped) with its sample: each directory
+        // says so.
+        let status = if e == INTERRUPTED {
+            e
+        } else {
+            format!("failed: {e}")
+        };
         for job in jobs {
             let _ = write_job(job, &out.join(&job.key), &prep, &status, prep_s);
             done(job, &status);
@@ -64,12 +82,18 @@ pub fn run_sample(jobs: &[&Job], out: &Path, library: &Path, done: &Done<'_>) ->
     }
     let mut failed = 0;
     for job in jobs {
+        if stop.load(Ordering::SeqCst) {
+            // Not begun: nothing written, so a rerun runs it.
+            failed += 1;
+            continue;
+        }
         let t1 = std::time::Instant::now();
         let dir = out.join(&job.key);
         let (status, run) = match prep.branch(job.preset.stages.clone()) {
             Err(e) => (format!("failed: {e}"), None),
-            Ok(mut run) => match run.run_to_end() {
-                Ok(_) => ("finished".to_string(), Some(run)),
+            Ok(mut run) => match run_until(&mut run, stop) {
+                Ok(true) => ("finished".to_string(), Some(run)),
+                Ok(false) => (INTERRUPTED.to_string(), Some(run)),
                 Err(e) => (format!("failed: {e}"), Some(run)),
             },
         };
@@ -85,6 +109,26 @@ pub fn run_sample(jobs: &[&Job], out: &Path, library: &Path, done: &Done<'_>) ->
         }
     }
     failed
+}
+
+/// The status of a job stopped by a signal; a rerun runs it again.
+pub const INTERRUPTED: &str = "interrupted";
+
+/// Steps between checks of the stop flag.
+const CHUNK: u64 = 5_000;
+
+/// Runs `run` to its end (or a pause by hand), checking `stop` every
+/// [`CHUNK`] steps: `Ok(true)` at the end, `Ok(false)` when stopped.
+fn run_until(run: &mut Run, stop: &AtomicBool) -> Result<bool, crate::protocol::RunError> {
+    loop {
+        if stop.load(Ordering::SeqCst) {
+            return Ok(false);
+        }
+        match run.advance(CHUNK)? {
+            Status::Running => {}
+            _ => return Ok(true),
+        }
+    }
 }
 
 /// What a sweep reports each job's end to: the job and its outcome.
@@ -148,6 +192,7 @@ pub fn run(
     shard: (usize, usize),
     jobs: usize,
     done: &Done<'_>,
+    stop: &AtomicBool,
 ) -> (usize, usize, usize) {
     use rayon::prelude::*;
     let mine = mine(spec, shard);
@@ -161,7 +206,7 @@ pub fn run(
     let failed = pool.install(|| {
         todo.par_iter()
             .filter(|g| !g.is_empty())
-            .map(|g| run_sample(g, out, library, done))
+            .map(|g| run_sample(g, out, library, done, stop))
             .sum()
     });
     (ran, skipped, failed)
