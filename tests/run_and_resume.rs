@@ -7,6 +7,8 @@
 //!   bit-identical to the uninterrupted run, in the library and through
 //!   `grainlab resume`.
 
+mod common;
+
 use grainlab::io::preset::Preset;
 use grainlab::protocol::{Run, RunCheckpoint};
 use std::path::{Path, PathBuf};
@@ -179,48 +181,23 @@ fn run_writes_its_outputs_and_resume_reproduces_them() {
 /// line shows the run is under way, with the cyclic stage still to come.
 #[test]
 fn sigint_keeps_history_summary_and_checkpoint_and_exits_130() {
-    use std::io::{BufRead, BufReader};
-    use std::process::Stdio;
     let d = std::env::temp_dir().join(format!("grainlab-run-int-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     let exe = env!("CARGO_BIN_EXE_grainlab");
     let out = d.join("interrupted");
-    let mut child = Command::new(exe)
-        .args([
+    let (code, err) = common::interrupt_when(
+        Command::new(exe).args([
             "run",
             "teaching_liquefaction",
             "--out",
             out.to_str().unwrap(),
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut err = BufReader::new(child.stderr.take().unwrap());
-    let mut seen = String::new();
-    loop {
-        let mut line = String::new();
-        assert!(
-            err.read_line(&mut line).unwrap() > 0,
-            "the run ended before its compaction: {seen}"
-        );
-        seen.push_str(&line);
-        if line.contains("compact done") {
-            break;
-        }
-    }
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let mut rest = String::new();
-    std::io::Read::read_to_string(&mut err, &mut rest).unwrap();
-    let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(130), "exit code; stderr: {seen}{rest}");
+        ]),
+        |line| line.contains("compact done"),
+    );
+    assert_eq!(code, Some(130), "exit code; stderr: {err}");
     assert!(
-        rest.contains("interrupted at step") && rest.contains("grainlab resume"),
-        "the message says how to go on: {rest}"
+        err.contains("interrupted at step") && err.contains("grainlab resume"),
+        "the message says how to go on: {err}"
     );
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

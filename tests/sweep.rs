@@ -3,6 +3,8 @@
 //! unsharded sweep; `seeds = N` means seeds 1 to N; the per-CSR summary
 //! and the CRR table are written beside `csr_n.csv`.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -272,8 +274,6 @@ fn shipped_sweeps_are_found_by_name() {
 /// uninterrupted sweep.
 #[test]
 fn an_interrupted_sweep_goes_on_when_rerun() {
-    use std::io::{BufRead, BufReader};
-    use std::process::Stdio;
     let d = dir("int");
     let sweep = d.join("sweep.toml");
     std::fs::write(
@@ -295,32 +295,12 @@ fn an_interrupted_sweep_goes_on_when_rerun() {
             lib.display().to_string(),
         ]
     };
-    let mut child = Command::new(env!("CARGO_BIN_EXE_grainlab"))
-        .args(args(&out))
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut err = BufReader::new(child.stderr.take().unwrap());
-    let mut seen = String::new();
-    loop {
-        let mut line = String::new();
-        assert!(err.read_line(&mut line).unwrap() > 0, "{seen}");
-        seen.push_str(&line);
-        if line.starts_with("[1/") {
-            break;
-        }
-    }
-    let kill = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(kill.success());
-    let mut rest = String::new();
-    std::io::Read::read_to_string(&mut err, &mut rest).unwrap();
-    let code = child.wait().unwrap().code();
-    assert_eq!(code, Some(130), "{seen}{rest}");
-    assert!(rest.contains("rerun the same command"), "{rest}");
+    let (code, err) = common::interrupt_when(
+        Command::new(env!("CARGO_BIN_EXE_grainlab")).args(args(&out)),
+        |line| line.starts_with("[1/"),
+    );
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("rerun the same command"), "{err}");
     let partial = std::fs::read_to_string(out.join("csr_n.csv")).unwrap();
     let again = grainlab(
         &args(&out)[..6]

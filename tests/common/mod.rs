@@ -140,3 +140,39 @@ pub fn state_bits(sim: &Simulation) -> Vec<u64> {
     v.push(sim.dt().to_bits());
     v
 }
+
+/// Starts `cmd`, waits until a line of its stderr satisfies `ready`, sends
+/// it SIGINT (as Ctrl-C) and waits for it to end. Returns its exit code
+/// and its whole stderr.
+pub fn interrupt_when(
+    cmd: &mut std::process::Command,
+    ready: impl Fn(&str) -> bool,
+) -> (Option<i32>, String) {
+    use std::io::{BufRead, BufReader, Read};
+    use std::process::Stdio;
+    let mut child = cmd
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut err = BufReader::new(child.stderr.take().unwrap());
+    let mut seen = String::new();
+    loop {
+        let mut line = String::new();
+        assert!(
+            err.read_line(&mut line).unwrap() > 0,
+            "it ended before it was ready: {seen}"
+        );
+        seen.push_str(&line);
+        if ready(&line) {
+            break;
+        }
+    }
+    let kill = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    err.read_to_string(&mut seen).unwrap();
+    (child.wait().unwrap().code(), seen)
+}
