@@ -32,18 +32,15 @@ fn scenes_build_only_what_they_need() {
     assert_eq!(Subsystems::of_simulation(&sim).names(), "none");
     assert!(sim.walls().is_none());
 
-    // Built-in presets: pluviation has gravity, compaction not; all have
-    // walls, servo and history.
+    // Built-in presets: pluviation has gravity; compaction and a packing
+    // (the teaching preset's, already pluviated) not; all have walls,
+    // servo and history.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for (name, _) in BUILTIN {
         let (p, dir) = Preset::open(Path::new(name)).unwrap();
         let run = p.build(&root.join("shape_library"), &dir).unwrap();
         let s = Subsystems::of_run(&run);
-        assert_eq!(
-            s.gravity,
-            name.contains("pluviation") || name.contains("teaching"),
-            "{name}"
-        );
+        assert_eq!(s.gravity, name.contains("pluviation"), "{name}");
         assert!(s.walls && s.servo && s.history, "{name}: {s:?}");
     }
 
