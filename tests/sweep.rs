@@ -323,3 +323,45 @@ fn an_interrupted_sweep_goes_on_when_rerun() {
         "after the rerun, as if never stopped (partial: {partial})"
     );
 }
+
+/// Inputs that would lose results are refused with exit code 2: CSRs equal
+/// to 3 decimals (one job directory for two jobs), and a shard to merge
+/// that is not there.
+#[test]
+fn duplicate_jobs_and_missing_shards_are_refused() {
+    let d = dir("dup");
+    let sweep = d.join("sweep.toml");
+    std::fs::write(&sweep, SWEEP.replace("[0.05, 0.3]", "[0.2, 0.2001]")).unwrap();
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_grainlab"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let out = d.join("out");
+    let r = run(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("sweep.toml") && err.contains("csr0.200") && err.contains("listed once"),
+        "{err}"
+    );
+    let missing = d.join("no_such_shard");
+    let r = run(&[
+        "sweep",
+        "merge",
+        d.to_str().unwrap(),
+        missing.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("no_such_shard") && err.contains("no such sweep directory"),
+        "{err}"
+    );
+}

@@ -8,6 +8,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
     use grainlab::sweep;
     if let Some(crate::cli::SweepCommand::Merge { dirs }) = a.merge {
+        // A shard that is not there would be merged as if it had no jobs.
+        if let Some(d) = dirs.iter().find(|d| !d.is_dir()) {
+            return Err(Fail::Input(format!(
+                "{}: no such sweep directory to merge",
+                d.display()
+            )));
+        }
         let outcomes = sweep::collect(&dirs);
         sweep::write_results(&outcomes, &dirs[0])
             .map_err(|e| Fail::Run(format!("{}: {e}", dirs[0].display())))?;

@@ -165,7 +165,17 @@ impl SweepSpec {
                 )));
             }
         }
+        // A job's directory is its key: two jobs with one key would run
+        // into one directory and lose a result.
+        let mut keys = std::collections::BTreeSet::new();
         for j in s.jobs() {
+            if !keys.insert(j.key.clone()) {
+                return Err(bad(format!(
+                    "two jobs would share the directory `{}`: each material, preparation, \
+                     seed and CSR (to 3 decimals) must be listed once",
+                    j.key
+                )));
+            }
             j.preset
                 .check()
                 .map_err(|e| bad(format!("job {}: {e}", j.key)))?;
