@@ -106,7 +106,7 @@ fn drive(
         if run.current() != stage {
             progress.done(&run, stage);
             if matches!(run.stages()[stage], StageSpec::Pluviate(_)) {
-                write_packing(out, &run, "pluviated_packing")?;
+                run_dir::write_packing(out, run.sim(), "pluviated_packing").map_err(Fail::Run)?;
             }
         }
         since_checkpoint += chunk;
@@ -181,21 +181,6 @@ fn ending(run: &Run, preset: &grainlab::io::preset::Preset, wall: f64, out: &Pat
         wall,
         out.display()
     )
-}
-
-/// Writes the sample as it is now as a packing file (SPEC §8), `NAME.csv`
-/// and `NAME.box`, to start other runs from.
-fn write_packing(out: &Path, run: &Run, name: &str) -> Result<(), Fail> {
-    let (csv, bounds) = grainlab::io::output::packing_csv(run.sim());
-    let io = |file: String, text: &str| {
-        write_atomic(&out.join(&file), text)
-            .map_err(|e| Fail::Run(format!("{}: {e}", out.join(&file).display())))
-    };
-    io(format!("{name}.csv"), &csv)?;
-    if let Some(b) = bounds {
-        io(format!("{name}.box"), &b)?;
-    }
-    Ok(())
 }
 
 /// The progress line of the current stage: a bar with its time to go for
@@ -294,10 +279,10 @@ impl StageProgress {
             r.grains
         );
         // Into a log file too, where no bar is drawn.
-        if self.quiet {
-        } else if self.bar.is_hidden() {
+        if self.bar.is_hidden() && !self.quiet {
             eprintln!("{line}");
         } else {
+            // Nothing when quiet (the bar is hidden then).
             self.bar.println(line);
         }
         self.stage = None;

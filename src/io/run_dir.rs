@@ -55,6 +55,21 @@ impl<'a> Extras<'a> {
     }
 }
 
+/// Writes the sample of `sim` into `dir` as a packing file (SPEC §8),
+/// `NAME.csv` and, with walls, `NAME.box`. Errors name the file.
+pub fn write_packing(dir: &Path, sim: &crate::sim::Simulation, name: &str) -> Result<(), String> {
+    let (csv, bx) = output::packing_csv(sim);
+    let io = |file: String, text: &str| {
+        write_atomic(&dir.join(&file), text)
+            .map_err(|e| format!("{}: {e}", dir.join(&file).display()))
+    };
+    io(format!("{name}.csv"), &csv)?;
+    if let Some(b) = bx {
+        io(format!("{name}.box"), &b)?;
+    }
+    Ok(())
+}
+
 /// Writes the run directory `dir` (created if need be). Errors name the file.
 pub fn write(dir: &Path, run: &Run, label: RunLabel, extras: Extras) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
@@ -71,11 +86,7 @@ pub fn write(dir: &Path, run: &Run, label: RunLabel, extras: Extras) -> Result<(
     if extras.checkpoint {
         io("checkpoint.json", &state)?;
     }
-    let (csv, bx) = output::packing_csv(run.sim());
-    io("final_packing.csv", &csv)?;
-    if let Some(b) = bx {
-        io("final_packing.box", &b)?;
-    }
+    write_packing(dir, run.sim(), "final_packing")?;
     let figure = |name: &str, fig: Result<figures::Figure, String>| {
         fig.and_then(|f| {
             figures::write(dir, name, &f).map_err(|e| format!("{}: {e}", dir.join(name).display()))

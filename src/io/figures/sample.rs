@@ -60,7 +60,7 @@ fn force(f: Real) -> String {
 
 impl Draw for Sample {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let (w, h) = root.dim_in_pixel();
+        let (w, _) = root.dim_in_pixel();
         let (top, body) = root.split_vertically(34);
         draw_title(&top, &self.title)?;
         let (area, legend) = body.split_horizontally(w.saturating_sub(230));
@@ -164,7 +164,6 @@ impl Draw for Sample {
                 .draw(&Text::new("no grain contacts", (10, y), font))
                 .map_err(err)?;
         }
-        let _ = h;
         Ok(())
     }
 }
