@@ -64,6 +64,14 @@ def compare_history(a, b):
     return None, extra
 
 
+def unwrap(j):
+    """A checkpoint file's body: since issue 15 it sits in an envelope
+    (format, version, sha256, run); the body is what is compared."""
+    if isinstance(j, dict) and j.get("format") == "grainlab checkpoint" and "run" in j:
+        return j["run"]
+    return j
+
+
 def compare_file(rel, a, b):
     name = os.path.basename(rel)
     if name == "history.csv":
@@ -71,7 +79,7 @@ def compare_file(rel, a, b):
         note = f" (columns on one side only, not compared: {', '.join(extra)})" if extra else ""
         return d, note
     if name.endswith(".json"):
-        ja, jb = strip(json.load(open(a))), strip(json.load(open(b)))
+        ja, jb = strip(unwrap(json.load(open(a)))), strip(unwrap(json.load(open(b))))
         if name == "final_state.json" and first_diff(ja, jb) and "sim" in ja and "sim" in jb:
             if set(ja) != set(jb) or first_diff(ja.get("data"), jb.get("data")):
                 d = first_diff(ja["sim"], jb["sim"], "sim")

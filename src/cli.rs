@@ -38,7 +38,7 @@ pub enum Command {
     /// it runs headless.
     Presets {
         /// Run each headless for this many seconds and report steps/s.
-        #[arg(long, value_name = "SECONDS")]
+        #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
         speed: Option<f64>,
         /// Shape library directory.
         #[arg(long)]
@@ -152,11 +152,11 @@ pub enum ShapesAction {
     /// greedy-inscribed baseline.
     Coverage {
         /// Grains per material to fit (the first N).
-        #[arg(long, default_value_t = 8)]
-        grains: usize,
-        /// Disk budgets.
-        #[arg(long, value_delimiter = ',', default_value = "1,3,5,8,12,20,32")]
-        budgets: Vec<usize>,
+        #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..))]
+        grains: u32,
+        /// Disk budgets, each 1 to 64.
+        #[arg(long, value_delimiter = ',', default_value = "1,3,5,8,12,20,32", value_parser = clap::value_parser!(u32).range(1..=64))]
+        budgets: Vec<u32>,
     },
 }
 
@@ -176,8 +176,11 @@ pub struct SweepArgs {
     #[arg(long, default_value = "1/1", value_parser = parse_shard)]
     pub shard: Shard,
     /// Jobs at a time (default: the number of cores).
-    #[arg(long)]
+    #[arg(long, value_parser = parse_jobs)]
     pub jobs: Option<usize>,
+    /// Build samples of more than 100,000 grains.
+    #[arg(long)]
+    pub allow_large: bool,
     /// Shape library directory.
     #[arg(long, global = true)]
     pub library: Option<PathBuf>,
@@ -214,8 +217,11 @@ pub struct UiArgs {
     /// Run headless beside the console for this many seconds each and print
     /// steps/s with and without it, and the bytes written per second at
     /// 120×40 (no terminal needed).
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
     pub bench: Option<f64>,
+    /// Build a sample of more than 100,000 grains.
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 /// One of the accuracy studies.
@@ -257,6 +263,24 @@ fn parse_shard(s: &str) -> Result<Shard, String> {
         .ok_or_else(|| format!("`{s}`: expected K/N with 1 <= K <= N"))
 }
 
+/// Seconds of a measurement: finite, in (0, 86400].
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|e| format!("`{s}`: {e}"))?;
+    if v.is_finite() && v > 0.0 && v <= 86_400.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v}: must be a number of seconds in (0, 86400]"))
+    }
+}
+
+/// `--jobs`: 1 to 1024.
+fn parse_jobs(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if (1..=1024).contains(&n) => Ok(n),
+        _ => Err(format!("`{s}`: must be a whole number of jobs in 1..=1024")),
+    }
+}
+
 fn parse_fps(s: &str) -> Result<f64, String> {
     let v: f64 = s.parse().map_err(|e| format!("{e}"))?;
     if (0.5..=120.0).contains(&v) {
@@ -278,4 +302,8 @@ pub struct RunOptions {
     /// Shape library directory (default: $GRAINLAB_LIBRARY, else ./shape_library, else built in).
     #[arg(long)]
     pub library: Option<PathBuf>,
+    /// Build a sample of more than 100,000 grains (never one beyond the
+    /// machine's memory).
+    #[arg(long)]
+    pub allow_large: bool,
 }

@@ -36,22 +36,91 @@ pub enum InputError {
 
 impl InputError {
     /// A TOML parse error in `text` (the contents of `path`), at its line.
+    /// Inside a table read as a tagged enum (`[[stage]]`, `[preparation]`)
+    /// the parser blames the whole table; the key's own line is then found
+    /// by the value or key the message names.
     pub fn toml(path: &std::path::Path, text: &str, e: &toml::de::Error) -> Self {
+        let line_of = |at: usize| text[..at].matches('\n').count() + 1;
+        let line = e.span().map(|s| {
+            // The table runs from its span to the next table header.
+            let rest = &text[s.start.min(text.len())..];
+            let first = rest.find('\n').map_or(rest.len(), |i| i + 1);
+            let end = rest[first..]
+                .find("\n[")
+                .map_or(rest.len(), |i| first + i + 1)
+                .max(s.end.saturating_sub(s.start).min(rest.len()));
+            let table = rest.starts_with('[').then(|| &rest[..end]);
+            table
+                .and_then(|t| key_line(t, e.message()))
+                .map_or(line_of(s.start), |k| line_of(s.start + k))
+        });
         InputError::File {
             path: path.to_path_buf(),
-            line: e.span().map(|s| text[..s.start].matches('\n').count() + 1),
+            line,
             message: e.message().to_string(),
         }
     }
 
     /// Shorthand for [`InputError::OutOfRange`].
+    /// A number far from 1 is shown as `1e308`, not in 309 digits.
     pub fn range(field: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
+        let mut value = value.to_string();
+        if let Ok(v) = value.parse::<Real>() {
+            if v != 0.0 && v.is_finite() && !(1e-5..1e15).contains(&v.abs()) {
+                value = format!("{v:e}");
+            }
+        }
         InputError::OutOfRange {
             field: field.to_string(),
-            value: value.to_string(),
+            value,
             allowed: allowed.to_string(),
         }
     }
+}
+
+/// The offset, within a table's text, of the line of the key a TOML error
+/// message is about: `unknown field `k`` names the key, `invalid type:
+/// string "v"` (or `integer `5``) the value.
+fn key_line(table: &str, message: &str) -> Option<usize> {
+    if !table.contains('\n') {
+        return None;
+    }
+    let lines = || {
+        table
+            .split_inclusive('\n')
+            .scan(0, |at, l| {
+                let start = *at;
+                *at += l.len();
+                Some((start, l))
+            })
+            .skip(1)
+    };
+    if let Some(rest) = message.strip_prefix("unknown field `") {
+        let key = rest.split('`').next()?;
+        return lines()
+            .find(|(_, l)| {
+                l.trim_start()
+                    .strip_prefix(key)
+                    .is_some_and(|r| r.trim_start().starts_with('='))
+            })
+            .map(|(at, _)| at);
+    }
+    let rest = message
+        .strip_prefix("invalid type: ")
+        .or_else(|| message.strip_prefix("invalid value: "))?;
+    let value = if let Some(s) = rest.strip_prefix("string ") {
+        // Debug-quoted: `"loose"`, up to the closing quote.
+        let end = s[1..].find('"')? + 2;
+        s.get(..end)?.to_string()
+    } else {
+        rest.split('`').nth(1)?.to_string()
+    };
+    lines()
+        .find(|(_, l)| {
+            l.split_once('=')
+                .is_some_and(|(_, v)| v.trim_start().starts_with(value.as_str()))
+        })
+        .map(|(at, _)| at)
 }
 
 /// The engine found that the integration has gone wrong and stopped.
@@ -65,6 +134,17 @@ pub enum SimError {
         /// The grain.
         grain: u32,
         /// Which quantity, e.g. "velocity".
+        quantity: &'static str,
+        /// Its value.
+        value: Real,
+    },
+    /// A measure of the whole sample (a stress, the unbalanced-force ratio,
+    /// an energy) became NaN or infinite while every grain stayed finite.
+    #[error("unstable at step {step}: the {quantity} is not finite ({value}); reduce the time step or the stiffness")]
+    NonFiniteMeasure {
+        /// The step.
+        step: u64,
+        /// Which measure, e.g. "unbalanced-force ratio".
         quantity: &'static str,
         /// Its value.
         value: Real,

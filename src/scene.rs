@@ -7,6 +7,9 @@ use crate::math::{Real, Vec2};
 use crate::model::{DiskShape, Walls};
 use crate::params::Params;
 
+/// The largest length a scene may hold (m): squares of larger ones overflow.
+pub const MAX_LENGTH: Real = 1e100;
+
 /// One grain to create.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GrainSpec {
@@ -85,18 +88,18 @@ impl GrainSpec {
             return Err(InputError::Scene(format!("grain {g} has no disks")));
         }
         for (k, d) in self.disks.iter().enumerate() {
-            if !(d.radius.is_finite() && d.radius > 0.0) {
+            if !(d.radius.is_finite() && d.radius > 0.0 && d.radius < MAX_LENGTH) {
                 return Err(InputError::range(
                     &format!("grain {g} disk {k} radius"),
                     d.radius,
-                    "must be finite and > 0 (m)",
+                    "must be > 0 and below 1e100 (m)",
                 ));
             }
-            if !(d.offset.x.is_finite() && d.offset.y.is_finite()) {
+            if !(d.offset.x.abs() < MAX_LENGTH && d.offset.y.abs() < MAX_LENGTH) {
                 return Err(InputError::range(
                     &format!("grain {g} disk {k} offset"),
                     format!("{:?}", d.offset),
-                    "must be finite (m)",
+                    "must be finite and below 1e100 in size (m)",
                 ));
             }
         }
@@ -107,6 +110,13 @@ impl GrainSpec {
             return Err(InputError::Scene(format!(
                 "grain {g}: position, rotation, velocity and spin must be finite"
             )));
+        }
+        if !(self.pos.x.abs() < MAX_LENGTH && self.pos.y.abs() < MAX_LENGTH) {
+            return Err(InputError::range(
+                &format!("grain {g} position"),
+                format!("{:?}", self.pos),
+                "must be below 1e100 in size (m): squares of larger lengths overflow",
+            ));
         }
         if let Some(a) = self.true_area {
             if !(a.is_finite() && a > 0.0) {

@@ -10,7 +10,7 @@
 mod common;
 
 use grainlab::io::preset::Preset;
-use grainlab::protocol::{Run, RunCheckpoint};
+use grainlab::protocol::Run;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -48,12 +48,13 @@ fn lib() -> &'static Path {
 }
 
 /// The JSON of a checkpoint without its wall-clock times (which differ
-/// between any two runs).
+/// between any two runs) and so without the checksum of its body.
 fn physics(text: &str) -> serde_json::Value {
     fn strip(v: &mut serde_json::Value) {
         match v {
             serde_json::Value::Object(m) => {
                 m.remove("wall_s");
+                m.remove("sha256");
                 m.values_mut().for_each(strip);
             }
             serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
@@ -79,9 +80,11 @@ fn resumed_run_ends_bit_identical() {
     // Stop at an awkward step, save, reload from text, finish.
     let mut part = build();
     part.advance(50_037).unwrap();
-    let text = serde_json::to_string(&part.checkpoint()).unwrap();
+    let text = grainlab::io::checkpoint_file::to_string(&part);
     drop(part);
-    let c: RunCheckpoint = serde_json::from_str(&text).unwrap();
+    let c = grainlab::io::checkpoint_file::parse(Path::new("checkpoint.json"), &text)
+        .unwrap()
+        .checkpoint;
     let p = Preset::parse(PRESET, Path::new("preset.toml")).unwrap();
     let mut resumed = Run::restore(c, p.material(lib()).unwrap()).unwrap();
     resumed.run_to_end().unwrap();

@@ -13,9 +13,11 @@ pub fn accuracy(
     library: Option<&Path>,
 ) -> Result<(), Fail> {
     use grainlab::accuracy::{self, clumps, rate, report, timestep, AccuracyError, Options};
+    // Before hours of computing: the directory must take files.
+    let _lock = grainlab::io::dir_lock::lock(out, "grainlab accuracy")?;
     let opts = Options {
         quick,
-        library: library::library_dir(library),
+        library: library::library_dir(library)?,
         work: out.join("work"),
         verbose: true,
     };

@@ -8,7 +8,7 @@ use std::path::Path;
 pub fn presets(speed: Option<f64>, library: Option<&Path>) -> Result<(), Fail> {
     use grainlab::io::preset::{Preset, BUILTIN};
     use grainlab::protocol::{Status, Subsystems};
-    let lib = library::library_dir(library);
+    let lib = library::library_dir(library)?;
     println!(
         "Headless, no preset renders or copies force chains; the console does, while shown.\n"
     );

@@ -3,6 +3,7 @@
 
 use super::Fail;
 use crate::cli::RunOptions;
+use grainlab::io::dir_lock;
 use grainlab::io::output::write_atomic;
 use grainlab::io::run_dir::{self, Extras, RunLabel};
 use grainlab::protocol::{Run, StageSpec, Status};
@@ -13,17 +14,17 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// `grainlab run`.
 pub fn run(preset_path: &Path, out: &Path, options: &RunOptions) -> Result<(), Fail> {
     use grainlab::io::preset::Preset;
-    let (preset, preset_dir) = Preset::open(preset_path)?;
-    let lib = library::library_dir(options.library.as_deref());
+    let (mut preset, preset_dir) = Preset::open(preset_path)?;
+    preset.allow_large(options.allow_large);
+    let lib = library::library_dir(options.library.as_deref())?;
+    let _lock = dir_lock::lock(out, "grainlab run")?;
+    run_dir::clear(out).map_err(Fail::Run)?;
     let run = preset.build(&lib, &preset_dir)?;
-    std::fs::create_dir_all(out)
-        .map_err(|e| Fail::Input(format!("{}: cannot create: {e}", out.display())))?;
     let text = preset
         .source_text()
         .expect("a preset read from text keeps it");
     write_atomic(&out.join("preset.toml"), text)
         .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))?;
-    let _ = std::fs::remove_file(out.join("checkpoint.json"));
     drive(
         run,
         &preset,
@@ -35,20 +36,29 @@ pub fn run(preset_path: &Path, out: &Path, options: &RunOptions) -> Result<(), F
 
 /// `grainlab resume`.
 pub fn resume(dir: &Path, options: &RunOptions) -> Result<(), Fail> {
+    use grainlab::io::checkpoint_file;
     use grainlab::io::preset::Preset;
-    use grainlab::protocol::{Run, RunCheckpoint};
+    use grainlab::protocol::Run;
+    let _lock = dir_lock::lock(dir, "grainlab resume")?;
     let preset = Preset::read(&dir.join("preset.toml"))?;
-    let lib = library::library_dir(options.library.as_deref());
+    let lib = library::library_dir(options.library.as_deref())?;
     let ck = dir.join("checkpoint.json");
-    let text = std::fs::read_to_string(&ck).map_err(|e| {
-        Fail::Input(format!(
-            "{}: cannot read ({e}); was the run started with --checkpoint-every?",
+    if !ck.exists() {
+        return Err(Fail::Input(format!(
+            "{}: missing; was the run started with --checkpoint-every?",
             ck.display()
-        ))
-    })?;
-    let c: RunCheckpoint =
-        serde_json::from_str(&text).map_err(|e| Fail::Input(format!("{}: {e}", ck.display())))?;
-    let run = Run::restore(c, preset.material(&lib)?)?;
+        )));
+    }
+    let loaded = checkpoint_file::read(&ck)?;
+    if loaded.written_by != env!("CARGO_PKG_VERSION") {
+        eprintln!(
+            "note: {} was written by grainlab {}; this is {}",
+            ck.display(),
+            loaded.written_by,
+            env!("CARGO_PKG_VERSION")
+        );
+    }
+    let run = Run::restore(loaded.checkpoint, preset.material(&lib)?)?;
     drive(
         run,
         &preset,
@@ -84,7 +94,7 @@ fn drive(
     });
     let t0 = std::time::Instant::now();
     let checkpoint = |run: &Run| {
-        let c = serde_json::to_string(&run.checkpoint()).expect("checkpoints serialise");
+        let c = grainlab::io::checkpoint_file::to_string(run);
         write_atomic(&out.join("checkpoint.json"), &c)
             .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))
     };

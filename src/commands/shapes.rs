@@ -39,7 +39,7 @@ fn grain_table_line(g: &GrainRecord) -> String {
 
 /// `grainlab shapes …`.
 pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> {
-    let dir = library::library_dir(library);
+    let dir = library::library_dir(library)?;
     match action {
         ShapesAction::List { json } => {
             let mut rows = Vec::new();
@@ -142,6 +142,13 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
             )?;
         }
         ShapesAction::Svg { material, output } => {
+            if output.is_dir() {
+                return Err(Fail::Input(format!(
+                    "{}: is a directory; -o takes the SVG file to write, e.g. {}",
+                    output.display(),
+                    output.join(format!("{material}.svg")).display()
+                )));
+            }
             let f = library::load(&dir, &material)?;
             let grains: Vec<&GrainRecord> = f.grains.iter().collect();
             let fig = gallery::gallery(
@@ -195,7 +202,7 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
                 let outlines: Vec<Outline> = f
                     .grains
                     .iter()
-                    .take(grains)
+                    .take(grains as usize)
                     .map(|g| g.outline())
                     .collect::<Result<_, _>>()
                     .map_err(|e| Fail::Input(e.to_string()))?;
@@ -203,7 +210,7 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
                 for &b in &budgets {
                     let mean = |method| {
                         let p = FitParams {
-                            budget: b,
+                            budget: b as usize,
                             method,
                             ..FitParams::default()
                         };

@@ -15,6 +15,7 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
                 d.display()
             )));
         }
+        let _lock = grainlab::io::dir_lock::lock(&dirs[0], "grainlab sweep merge")?;
         let outcomes = sweep::collect(&dirs);
         sweep::write_results(&outcomes, &dirs[0])
             .map_err(|e| Fail::Run(format!("{}: {e}", dirs[0].display())))?;
@@ -32,9 +33,29 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
         .out
         .ok_or_else(|| Fail::Input("sweep: --out DIR is required".into()))?;
     let shard = a.shard;
-    let spec = sweep::SweepSpec::open(&file)?;
-    let lib = library::library_dir(a.library.as_deref());
-    std::fs::create_dir_all(&out).map_err(|e| Fail::Input(format!("{}: {e}", out.display())))?;
+    let mut spec = sweep::SweepSpec::open(&file)?;
+    spec.allow_large = a.allow_large;
+    let lib = library::library_dir(a.library.as_deref())?;
+    // Every material is loaded before any job runs: a wrong key is the
+    // sweep file's error, not a failure of each of its jobs.
+    // So is a sample too large to build.
+    let jobs_list = spec.jobs();
+    for m in &spec.materials {
+        let material =
+            if m == "circles" {
+                None
+            } else {
+                Some(library::load(&lib, m).map_err(|e| {
+                    Fail::Input(format!("{}: materials: `{m}`: {e}", file.display()))
+                })?)
+            };
+        if let Some(j) = jobs_list.iter().find(|j| &j.material == m) {
+            j.preset
+                .check_size(material.as_ref())
+                .map_err(|e| Fail::Input(format!("{}: size: {e}", file.display())))?;
+        }
+    }
+    let _lock = grainlab::io::dir_lock::lock(&out, "grainlab sweep")?;
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -46,7 +67,21 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
         out.display()
     );
     let count = std::sync::atomic::AtomicUsize::new(0);
+    let failures = std::sync::Mutex::new(Vec::new());
     let progress = |job: &sweep::Job, outcome: &str| {
+        if outcome.starts_with("failed") || outcome.starts_with("not written") {
+            let mut f = failures.lock().unwrap_or_else(|e| e.into_inner());
+            let written = out.join(&job.key).join("summary.json").exists();
+            f.push(format!(
+                "{} ({outcome}){}",
+                job.key,
+                if written {
+                    ""
+                } else {
+                    ", no directory written"
+                }
+            ));
+        }
         let k = count.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         let elapsed = t0.elapsed().as_secs_f64();
         // Jobs differ in length, so the estimate is the mean so far.
@@ -92,8 +127,10 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
         )));
     }
     if failed > 0 {
+        let list = failures.into_inner().unwrap_or_else(|e| e.into_inner());
         return Err(Fail::Run(format!(
-            "{failed} jobs failed; see their summary.json"
+            "{failed} jobs failed: {}",
+            list.join("; ")
         )));
     }
     Ok(())

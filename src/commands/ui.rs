@@ -18,8 +18,9 @@ use std::time::{Duration, Instant};
 /// `grainlab ui`.
 pub fn ui(a: UiArgs) -> Result<(), Fail> {
     let arg = a.preset.unwrap_or_else(|| PathBuf::from(DEFAULT_PRESET));
-    let (preset, preset_dir) = Preset::open(&arg)?;
-    let lib = library::library_dir(a.library.as_deref());
+    let (mut preset, preset_dir) = Preset::open(&arg)?;
+    preset.allow_large(a.allow_large);
+    let lib = library::library_dir(a.library.as_deref())?;
     // Consolidation by hand opens paused, so the class sees the first step.
     let paused = preset.consolidation.as_ref().is_some_and(|c| c.by_hand);
     let cfg = WorkerConfig {

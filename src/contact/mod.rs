@@ -37,7 +37,7 @@ impl Pair {
 }
 
 /// Result of one pair in one step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct PairForce {
     /// Force on disk `i` (N); disk `j` gets the opposite.
     pub f: Vec2,
@@ -62,7 +62,7 @@ impl PairForce {
 
 /// The summed contact load on one disk in one step: force and torque about
 /// the disk centre, pair contributions in increasing pair order, then walls.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct DiskLoad {
     /// Force (N).
     pub f: Vec2,

@@ -48,6 +48,13 @@ impl BroadPhase {
         let mut cell = 2.0 * rmax + skin;
         let min_cell = ((span.x.max(cell) * span.y.max(cell)) / (4.0 * n as Real)).sqrt();
         cell = cell.max(min_cell);
+        // A scene far longer than wide (or with a disk far away) could still
+        // ask for more cells than memory holds: coarser cells find the same
+        // pairs, so the grid is capped. Never reached by a packed sample.
+        let cap = 16.0 * n as Real + 1024.0;
+        while (span.x / cell + 1.0) * (span.y / cell + 1.0) > cap {
+            cell *= 2.0;
+        }
         let nx = ((span.x / cell) as usize + 1).max(1);
         let ny = ((span.y / cell) as usize + 1).max(1);
         let ncell = nx * ny;

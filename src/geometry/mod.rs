@@ -5,6 +5,7 @@
 
 pub mod broad;
 pub mod outline;
+pub mod simple;
 
 pub use broad::{find_wall_candidates, BroadPhase};
 pub use outline::{Boundary, Outline, OutlineError};

@@ -3,6 +3,7 @@
 //! distance to the boundary, convex hull. The only place outside the
 //! contact code that calls parry (`parry2d-f64`).
 
+use super::simple;
 use crate::math::{cross, Real, Vec2};
 use parry2d_f64::math::Point;
 use parry2d_f64::query::PointQuery;
@@ -23,12 +24,18 @@ pub enum OutlineError {
     /// The enclosed area is zero.
     #[error("the outline encloses no area")]
     ZeroArea,
+    /// The convex hull could not be computed.
+    #[error("the convex hull of the outline could not be computed (degenerate points)")]
+    Hull,
 }
 
 /// A closed, simple polygon, counter-clockwise (the last point joins the first).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outline {
     points: Vec<Vec2>,
+    /// The convex hull: indices into `points`, counter-clockwise (kept by
+    /// moves, rotations and positive scalings).
+    hull: Vec<usize>,
 }
 
 fn signed_area(p: &[Vec2]) -> Real {
@@ -56,31 +63,28 @@ impl Outline {
         if p.len() < 3 {
             return Err(OutlineError::TooFewPoints(p.len()));
         }
-        let n = p.len();
-        let scale = p.iter().map(|q| q.norm()).fold(0.0, Real::max).max(1e-300);
-        for i in 0..n {
-            for j in i + 1..n {
-                // Adjacent edges share a vertex; skip them.
-                if j == i + 1 || (i == 0 && j == n - 1) {
-                    continue;
-                }
-                let (a, b) = (Point::from(p[i]), Point::from(p[(i + 1) % n]));
-                let (c, d) = (Point::from(p[j]), Point::from(p[(j + 1) % n]));
-                if parry2d_f64::utils::segments_intersection2d(&a, &b, &c, &d, 1e-12 * scale)
-                    .is_some()
-                {
-                    return Err(OutlineError::SelfIntersecting(i, j));
-                }
-            }
+        // Every test on coordinates of unit size: tolerances are relative.
+        let mut unit = simple::unit_size(&p).ok_or(OutlineError::ZeroArea)?;
+        if let Some((i, j)) = simple::first_crossing(&unit) {
+            return Err(OutlineError::SelfIntersecting(i, j));
         }
-        let a = signed_area(&p);
-        if a.abs() <= 1e-14 * scale * scale {
+        let a = signed_area(&unit);
+        if a.abs() <= 1e-12 {
             return Err(OutlineError::ZeroArea);
         }
         if a < 0.0 {
             p.reverse();
+            unit.reverse();
         }
-        Ok(Outline { points: p })
+        // parry's hull on the unit-size points, so that no square overflows;
+        // a panic in it is an error of this outline, not a crash.
+        let pts: Vec<Point<Real>> = unit.iter().map(|v| Point::from(*v)).collect();
+        let hull = std::panic::catch_unwind(|| parry2d_f64::transformation::convex_hull_idx(&pts))
+            .map_err(|_| OutlineError::Hull)?;
+        if hull.len() < 3 {
+            return Err(OutlineError::Hull);
+        }
+        Ok(Outline { points: p, hull })
     }
 
     /// The vertices, counter-clockwise.
@@ -132,6 +136,7 @@ impl Outline {
         let s = 1.0 / self.area().sqrt();
         Outline {
             points: self.points.iter().map(|q| (q - c) * s).collect(),
+            hull: self.hull.clone(),
         }
     }
 
@@ -144,6 +149,7 @@ impl Outline {
                 .iter()
                 .map(|q| t + s * Vec2::new(cs * q.x - sn * q.y, sn * q.x + cs * q.y))
                 .collect(),
+            hull: self.hull.clone(),
         }
     }
 
@@ -195,11 +201,7 @@ impl Outline {
 
     /// The convex hull, counter-clockwise.
     pub fn convex_hull(&self) -> Vec<Vec2> {
-        let pts: Vec<Point<Real>> = self.points.iter().map(|v| Point::from(*v)).collect();
-        parry2d_f64::transformation::convex_hull(&pts)
-            .into_iter()
-            .map(|p| p.coords)
-            .collect()
+        self.hull.iter().map(|&i| self.points[i]).collect()
     }
 
     /// Area of the convex hull.

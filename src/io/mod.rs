@@ -1,7 +1,10 @@
 //! Files in and out: packings (SPEC §8), outlines, presets, the run
 //! directory and its figures.
 
+pub mod checkpoint_file;
+pub mod dir_lock;
 pub mod figures;
+pub mod input;
 pub mod outline_csv;
 pub mod output;
 pub mod packing;

@@ -8,12 +8,17 @@ use std::path::Path;
 
 /// Reads an outline CSV.
 pub fn read(path: &Path) -> Result<Outline, InputError> {
+    parse(&super::input::read_text(path)?, path)
+}
+
+/// Parses the text of an outline CSV; `path` names it in messages.
+pub fn parse(text: &str, path: &Path) -> Result<Outline, InputError> {
     let err = |line: Option<usize>, message: String| InputError::File {
         path: path.to_path_buf(),
         line,
         message,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| err(None, format!("cannot read: {e}")))?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut pts = Vec::new();
     for (k, line) in text.lines().enumerate() {
         let line = line.trim();

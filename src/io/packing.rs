@@ -45,8 +45,7 @@ impl Packing {
                 return Ok(p);
             }
         }
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| file_err(path, None, format!("cannot read: {e}")))?;
+        let text = super::input::read_text(path)?;
         let mut p = Packing::parse(&text, path)?;
         let bp = box_path(path);
         p.bounds = if bp.exists() {
@@ -60,12 +59,73 @@ impl Packing {
         } else {
             None
         };
+        if let Some(b) = p.bounds {
+            p.check_box(b, &bp)?;
+        }
         Ok(p)
+    }
+
+    /// Checks that the box holds the disks and is not so much larger than
+    /// them that the walls would take for ever to reach them.
+    fn check_box(&self, b: [Real; 4], path: &Path) -> Result<(), InputError> {
+        let [x0, x1, y0, y1] = b;
+        let (w, h) = (x1 - x0, y1 - y0);
+        if !(w.is_finite() && h.is_finite()) {
+            return Err(file_err(
+                path,
+                Some(1),
+                format!("the box {w:e} m × {h:e} m overflows; its sides must be below 1e100 m"),
+            ));
+        }
+        let mut lo = Vec2::repeat(Real::INFINITY);
+        let mut hi = Vec2::repeat(Real::NEG_INFINITY);
+        for (k, &(p, r, _)) in self.disks.iter().enumerate() {
+            if p.x < x0 || p.x > x1 || p.y < y0 || p.y > y1 {
+                return Err(file_err(
+                    path,
+                    Some(1),
+                    format!(
+                        "disk {} (line {}) at ({}, {}) lies outside the box [{x0}, {x1}] × [{y0}, {y1}] (m)",
+                        k + 1,
+                        k + 2,
+                        p.x,
+                        p.y
+                    ),
+                ));
+            }
+            if 2.0 * r > w.min(h) {
+                return Err(file_err(
+                    path,
+                    Some(1),
+                    format!(
+                        "disk {} (line {}) of radius {r:e} m does not fit in the box ({w:e} m × {h:e} m)",
+                        k + 1,
+                        k + 2
+                    ),
+                ));
+            }
+            lo = lo.inf(&(p - Vec2::repeat(r)));
+            hi = hi.sup(&(p + Vec2::repeat(r)));
+        }
+        let extent = hi - lo;
+        const ROOMY: Real = 10.0;
+        if w > ROOMY * extent.x || h > ROOMY * extent.y {
+            return Err(file_err(
+                path,
+                Some(1),
+                format!(
+                    "the box ({w:e} m × {h:e} m) is more than {ROOMY} times the extent of its disks ({:e} m × {:e} m); the walls would take for ever to reach them: give the box the packing was made in",
+                    extent.x, extent.y
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// Parses a packing's CSV text (`path` names it in messages), without
     /// its box.
     pub fn parse(text: &str, path: &Path) -> Result<Packing, InputError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut lines = text.lines().enumerate();
         let (_, header) = lines
             .next()
@@ -110,6 +170,13 @@ impl Packing {
                         path,
                         Some(ln),
                         format!("{name} = {v} is not finite"),
+                    ));
+                }
+                if v.abs() >= MAX_LENGTH {
+                    return Err(file_err(
+                        path,
+                        Some(ln),
+                        format!("{name} = {v:e}: must be below {MAX_LENGTH:e} in size (m)"),
                     ));
                 }
                 Ok(v)
@@ -172,6 +239,10 @@ impl Packing {
     }
 }
 
+/// The largest coordinate or radius a packing may hold (m): beyond it,
+/// squares of lengths overflow.
+pub const MAX_LENGTH: Real = crate::scene::MAX_LENGTH;
+
 /// The packings shipped in the binary: name, CSV and box. The teaching
 /// preset starts from one, so that it opens on a pluviated sample
 /// (regenerate with `benches/teaching_packing.sh`).
@@ -193,8 +264,7 @@ fn shipped(path: &Path) -> Option<&'static (&'static str, &'static str, &'static
 
 /// Reads a `.box` file: four numbers `xmin xmax ymin ymax`.
 pub fn read_box(path: &Path) -> Result<[Real; 4], InputError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| file_err(path, None, format!("cannot read: {e}")))?;
+    let text = super::input::read_text(path)?;
     parse_box(&text, path)
 }
 

@@ -16,6 +16,44 @@ use super::preset::OutputSpec;
 use crate::protocol::Run;
 use std::path::Path;
 
+/// Every file [`write`] and a run may leave, `summary.json` last.
+pub const FILES: [&str; 16] = [
+    "preset.toml",
+    "history.csv",
+    "final_state.json",
+    "checkpoint.json",
+    "pluviated_packing.csv",
+    "pluviated_packing.box",
+    "final_packing.csv",
+    "final_packing.box",
+    "sample.svg",
+    "sample.png",
+    "final.vtk",
+    "stress_path.svg",
+    "stress_path.png",
+    "ru_gamma.svg",
+    "ru_gamma.png",
+    "summary.json",
+];
+
+/// Removes what an earlier run left in `dir` (its summary first, so that no
+/// summary ever speaks of files of another run), keeping the user's files.
+pub fn clear(dir: &Path) -> Result<(), String> {
+    for name in FILES.iter().rev() {
+        let path = dir.join(name);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(format!(
+                    "{}: cannot remove the earlier run's file: {e}",
+                    path.display()
+                ));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// What the summary says about the run besides what the run knows.
 #[derive(Debug, Clone, Copy)]
 pub struct RunLabel<'a> {
@@ -81,7 +119,7 @@ pub fn write(dir: &Path, run: &Run, label: RunLabel, extras: Extras) -> Result<(
         io("preset.toml", text)?;
     }
     io("history.csv", &output::history_csv(run))?;
-    let state = serde_json::to_string(&run.checkpoint()).expect("checkpoints serialise");
+    let state = super::checkpoint_file::to_string(run);
     io("final_state.json", &state)?;
     if extras.checkpoint {
         io("checkpoint.json", &state)?;

@@ -2,4 +2,5 @@
 //! conversion of circles into clumps of the shape library.
 
 pub mod build;
+pub mod capacity;
 pub mod psd;

@@ -166,13 +166,18 @@ impl SizeDistribution {
 
     /// Number of grains whose areas add up to about `area` (m²).
     pub fn count_for_area(&self, area: Real) -> usize {
+        (area / self.mean_area()).round().max(1.0) as usize
+    }
+
+    /// The mean solid area of one grain (m²), from a fixed probe of 2000
+    /// diameters.
+    pub fn mean_area(&self) -> Real {
         let probe = self.sample(2000, 0);
-        let mean: Real = probe
+        probe
             .iter()
             .map(|d| std::f64::consts::PI * d * d / 4.0)
             .sum::<Real>()
-            / 2000.0;
-        (area / mean).round().max(1.0) as usize
+            / 2000.0
     }
 }
 

@@ -197,6 +197,28 @@ impl HistoryRow {
     }
 }
 
+impl HistoryRow {
+    /// The first measure that must be finite and is not: its name and value.
+    /// (`e` and `e_interior` are NaN by design without walls or a window.)
+    pub fn non_finite(&self) -> Option<(&'static str, Real)> {
+        [
+            ("stress sigma_x", self.sigma_x),
+            ("stress sigma_y", self.sigma_y),
+            ("mean stress p'", self.p),
+            ("deviator stress q", self.q),
+            ("contact mean stress", self.p_contacts),
+            ("unbalanced-force ratio", self.ubf),
+            ("kinetic energy", self.ke),
+            ("coordination number", self.z),
+            ("time step", self.dt),
+            ("shear strain", self.gamma),
+            ("volumetric strain", self.eps_v),
+        ]
+        .into_iter()
+        .find(|(_, v)| !v.is_finite())
+    }
+}
+
 fn nan() -> Real {
     Real::NAN
 }

@@ -153,9 +153,18 @@ impl Rig {
     }
 
     /// Records a history row now.
-    pub fn record(&mut self, stage: &str) {
+    /// Fails, naming the measure, when one that must be finite is not.
+    pub fn record(&mut self, stage: &str) -> Result<(), RunError> {
         let row = self.measure(stage);
+        if let Some((quantity, value)) = row.non_finite() {
+            return Err(RunError::Sim(crate::error::SimError::NonFiniteMeasure {
+                step: self.total_steps(),
+                quantity,
+                value,
+            }));
+        }
         self.d.history.push(row);
+        Ok(())
     }
 
     /// Logs an event.
@@ -170,7 +179,7 @@ impl Rig {
         self.sim.run(n)?;
         self.d.stage_steps += n;
         if self.total_steps() / self.d.record_every > before {
-            self.record(stage);
+            self.record(stage)?;
         }
         Ok(())
     }

@@ -436,7 +436,7 @@ impl Run {
             self.d.clock.wall_s += t0.elapsed().as_secs_f64();
             match done {
                 Ok(true) => {
-                    self.finish_stage();
+                    self.finish_stage()?;
                     if one_stage {
                         break;
                     }
@@ -508,15 +508,15 @@ impl Run {
                 stage: stage.name().to_string(),
             });
             stage.enter(state, &mut self.rig)?;
-            self.rig.record(stage.name());
+            self.rig.record(stage.name())?;
         }
         stage.step(state, &mut self.rig, n, &mut self.d.clock.chunk_done)
     }
 
-    fn finish_stage(&mut self) {
+    fn finish_stage(&mut self) -> Result<(), RunError> {
         let stage = &self.d.stages[self.d.current];
         let name = stage.name();
-        self.rig.record(name);
+        self.rig.record(name)?;
         let s = measure::wall_stresses(&self.rig.sim).unwrap_or([0.0; 4]);
         let cycles = match &self.d.state {
             Some(StageState::Compact(c)) => c.cycles,
@@ -549,6 +549,7 @@ impl Run {
             pending_csr: pending,
             ..Default::default()
         };
+        Ok(())
     }
 
     /// A copy of this run between stages, with the stages still to come
@@ -632,6 +633,35 @@ impl Run {
         }
         if c.rig.record_every == 0 {
             return bad("rig.record_every", "0".into(), "must be >= 1 (steps)");
+        }
+        if c.rig.stage_index > c.data.current {
+            return bad(
+                "rig.stage_index",
+                c.rig.stage_index.to_string(),
+                &format!("must be <= data.current ({})", c.data.current),
+            );
+        }
+        let r = &c.rig;
+        for (field, v) in [
+            ("rig.p0", r.p0),
+            ("rig.clock_time", r.clock_time),
+            ("rig.interior_inset", r.interior_inset),
+            ("rig.loading.csr", r.loading.csr),
+            (
+                "rig.loading.pending_csr",
+                r.loading.pending_csr.unwrap_or(0.0),
+            ),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(field, v.to_string(), "must be finite and >= 0");
+            }
+        }
+        if stage.is_some() && c.sim.walls().is_none() {
+            return bad(
+                "sim.walls",
+                "null".into(),
+                "must be the box walls: every stage of a run acts on them",
+            );
         }
         Ok(Run {
             rig: Rig {

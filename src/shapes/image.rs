@@ -38,8 +38,9 @@ pub struct Mask {
 /// Reads a PNG into a mask: a pixel is grain when opaque (alpha ≥ 128) and
 /// dark (luminance < 128).
 pub fn read_png(path: &Path) -> Result<Mask, ImageError> {
-    let file = std::fs::File::open(path).map_err(|e| ImageError::Decode(e.to_string()))?;
-    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+    let bytes =
+        crate::io::input::read_bytes(path).map_err(|e| ImageError::Decode(e.to_string()))?;
+    let mut decoder = png::Decoder::new(std::io::Cursor::new(bytes));
     decoder.set_transformations(png::Transformations::normalize_to_color8());
     let mut reader = decoder
         .read_info()

@@ -359,28 +359,35 @@ impl MaterialFile {
 
     /// Reads and checks a file.
     pub fn read(path: &Path) -> Result<MaterialFile, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|e| InputError::File {
-            path: path.to_path_buf(),
-            line: None,
-            message: format!("cannot read: {e}"),
-        })?;
+        let text = crate::io::input::read_text(path)?;
         MaterialFile::parse(&text, path)
     }
 
     /// Writes atomically (temporary file, then rename).
     pub fn write(&self, path: &Path) -> std::io::Result<()> {
-        let tmp = path.with_extension("toml.tmp");
-        std::fs::write(&tmp, self.to_toml())?;
-        std::fs::rename(&tmp, path)
+        crate::io::output::write_atomic(path, &self.to_toml())
     }
 }
 
 /// The library directory: `--library DIR`, else `$GRAINLAB_LIBRARY`, else
-/// `shape_library/` in the current directory.
-pub fn library_dir(arg: Option<&Path>) -> PathBuf {
-    arg.map(Path::to_path_buf)
-        .or_else(|| std::env::var_os("GRAINLAB_LIBRARY").map(PathBuf::from))
-        .unwrap_or_else(|| PathBuf::from("shape_library"))
+/// `shape_library/` in the current directory. One given by the option or
+/// the variable must be a directory; only the implicit `shape_library/`
+/// may be missing (the built-in materials are used then).
+pub fn library_dir(arg: Option<&Path>) -> Result<PathBuf, InputError> {
+    let given = arg.map(|p| (p.to_path_buf(), "--library")).or_else(|| {
+        std::env::var_os("GRAINLAB_LIBRARY").map(|p| (PathBuf::from(p), "$GRAINLAB_LIBRARY"))
+    });
+    match given {
+        Some((dir, _)) if dir.is_dir() => Ok(dir),
+        Some((dir, from)) => Err(InputError::File {
+            path: dir,
+            line: None,
+            message: format!(
+                "given by {from}: not a directory; give the shape library's directory (or leave it out for the built-in materials)"
+            ),
+        }),
+        None => Ok(PathBuf::from("shape_library")),
+    }
 }
 
 /// Loads material `key` from the library directory, or the built-in copy

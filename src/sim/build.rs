@@ -199,19 +199,12 @@ impl Simulation {
 
     /// Continues from a checkpoint.
     pub fn restore(c: Checkpoint) -> Result<Simulation, InputError> {
-        c.params.validate()?;
+        c.check()?;
         let mut grains = Grains::default();
         let mut disks = Disks::default();
         grains.disk_start.push(0);
         for (k, spec) in c.specs.iter().enumerate() {
-            let s = c
-                .states
-                .get(k)
-                .ok_or_else(|| InputError::Scene("checkpoint: grain states missing".into()))?;
-            push_grain(&mut grains, &mut disks, spec, *s);
-        }
-        if c.build_pos.len() != disks.len() {
-            return Err(InputError::Scene("checkpoint: disk count mismatch".into()));
+            push_grain(&mut grains, &mut disks, spec, c.states[k]);
         }
         for d in 0..disks.len() {
             let g = disks.grain[d] as usize;
@@ -248,7 +241,9 @@ impl Simulation {
         };
         sim.contacts.merge_pairs(&mut sim.fresh_pairs, n);
         sim.contacts.set_walls(&mut sim.fresh_walls, n);
-        sim.contacts.loads.resize(n, Default::default());
+        sim.contacts.forces = c.forces;
+        sim.contacts.wall_forces = c.wall_forces;
+        sim.contacts.loads = c.loads;
         sim.set_blocks();
         sim.team = team(sim.contacts.blocks())?;
         Ok(sim)

@@ -1,9 +1,10 @@
 //! Checkpoints: everything needed to continue a simulation exactly where
 //! it stopped (restoring and stepping gives the same bits as never
-//! stopping), and forks: an in-memory copy that also keeps the last step's
-//! contact forces, so that it measures as the original does.
+//! stopping), with the last step's contact forces so that it also measures
+//! as the original does; and forks, the same copy in memory.
 
 use super::*;
+use crate::contact::{DiskLoad, PairForce};
 
 /// Everything needed to continue a simulation exactly where it stopped:
 /// restoring it and stepping gives the same bits as never stopping.
@@ -17,6 +18,12 @@ pub struct Checkpoint {
     pub(super) wall_build_pos: [Real; 4],
     pub(super) pairs: Vec<Pair>,
     pub(super) wall_candidates: Vec<WallCandidate>,
+    /// The last step's force of each pair, of each wall candidate and the
+    /// load of each disk: not needed to go on (each step computes them
+    /// anew) but to measure before the first step as the original would.
+    pub(super) forces: Vec<PairForce>,
+    pub(super) wall_forces: Vec<(Vec2, Real)>,
+    pub(super) loads: Vec<DiskLoad>,
     pub(super) skin: Real,
     pub(super) max_disp2: Real,
     pub(super) step: u64,
@@ -25,6 +32,13 @@ pub struct Checkpoint {
     pub(super) dt_limiter: u32,
     pub(super) guard: EnergyGuard,
     pub(super) rebuilds: u64,
+}
+
+impl Checkpoint {
+    /// The box walls, if the scene has them.
+    pub fn walls(&self) -> Option<&Walls> {
+        self.walls.as_ref()
+    }
 }
 
 /// The fixed part of one grain in a checkpoint.
@@ -50,9 +64,8 @@ impl Simulation {
             .collect()
     }
 
-    /// An independent copy in memory, last step's contact forces included
-    /// (a restored checkpoint recomputes them at its first step): stepping
-    /// both gives the same bits.
+    /// An independent copy in memory, last step's contact forces included:
+    /// stepping both gives the same bits.
     pub fn fork(&self) -> Result<Simulation, InputError> {
         Ok(Simulation {
             params: self.params,
@@ -103,6 +116,9 @@ impl Simulation {
             wall_build_pos: self.wall_build_pos,
             pairs: self.contacts.pairs.clone(),
             wall_candidates: self.contacts.walls.clone(),
+            forces: self.contacts.forces.clone(),
+            wall_forces: self.contacts.wall_forces.clone(),
+            loads: self.contacts.loads.clone(),
             skin: self.skin,
             max_disp2: self.max_disp2,
             step: self.step,

@@ -21,6 +21,18 @@ impl Simulation {
         }
         let energy = self.kinetic_energy() + self.elastic_energy();
         let pe_g = self.gravity_potential();
+        for (quantity, value) in [
+            ("kinetic + elastic energy", energy),
+            ("gravitational potential energy", pe_g),
+        ] {
+            if !value.is_finite() {
+                return Err(SimError::NonFiniteMeasure {
+                    step: self.step,
+                    quantity,
+                    value,
+                });
+            }
+        }
         match self.guard.baseline {
             None => {
                 self.guard.baseline = Some((energy, pe_g));

@@ -33,6 +33,7 @@ use std::time::{Duration, Instant};
 mod blocks;
 mod build;
 mod checkpoint;
+mod checkpoint_check;
 mod guard;
 mod views;
 

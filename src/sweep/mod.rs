@@ -50,6 +50,9 @@ pub struct SweepSpec {
     /// the CSR–N curves. Default `["compression"]`; `[]` for none.
     #[serde(default = "compression")]
     pub undrained: Vec<Direction>,
+    /// Build samples beyond the large-sample limit (`--allow-large`).
+    #[serde(skip)]
+    pub allow_large: bool,
 }
 
 fn compression() -> Vec<Direction> {
@@ -133,11 +136,7 @@ impl SweepSpec {
 
     /// Reads and checks a sweep file.
     pub fn read(path: &Path) -> Result<SweepSpec, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|e| InputError::File {
-            path: path.to_path_buf(),
-            line: None,
-            message: format!("cannot read: {e}"),
-        })?;
+        let text = crate::io::input::read_text(path)?;
         SweepSpec::parse(&text, path)
     }
 
@@ -230,7 +229,7 @@ impl SweepSpec {
         };
         let prep =
             PreparationSpec::named(preparation).expect("sweep files name known preparations");
-        let preset = Preset::new(
+        let mut preset = Preset::new(
             key.clone(),
             seed,
             sample,
@@ -242,6 +241,7 @@ impl SweepSpec {
                 vtk: false,
             },
         );
+        preset.allow_large(self.allow_large);
         Job {
             key,
             preset,

@@ -156,6 +156,12 @@ fn write_job(job: &Job, dir: &Path, run: &Run, status: &str, wall_s: f64) -> Res
         preset_text: Some(&preset_text),
         ..Extras::of(&job.preset.output)
     };
+    // A job run again (interrupted or failed before) starts clean.
+    if dir.is_dir() {
+        run_dir::clear(dir)?;
+        crate::io::output::remove_stale_temps(dir)
+            .map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
     run_dir::write(dir, run, label, extras)
 }
 

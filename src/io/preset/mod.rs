@@ -15,6 +15,8 @@ pub use sections::{
 
 use crate::error::InputError;
 use crate::io::Packing;
+use crate::math::Real;
+use crate::prep::capacity;
 use crate::protocol::recipe::{self, Sample};
 use crate::protocol::stages::{compact::Compact, pluviate::Pluviate};
 use crate::protocol::{Run, StageSpec};
@@ -56,6 +58,9 @@ pub struct Preset {
     /// The file and text it was read from, to locate errors.
     #[serde(skip)]
     source: Option<(PathBuf, String)>,
+    /// Build samples beyond [`capacity::LARGE_GRAINS`] (`--allow-large`).
+    #[serde(skip)]
+    allow_large: bool,
 }
 
 fn one() -> u64 {
@@ -104,23 +109,26 @@ impl Preset {
         }
     }
 
-    /// The text the preset was read from.
+    /// Whether to build samples beyond [`capacity::LARGE_GRAINS`] grains
+    /// (`--allow-large`); beyond the machine's memory none is built.
+    pub fn allow_large(&mut self, yes: bool) {
+        self.allow_large = yes;
+    }
+
+    /// The text the preset was read from, if it was read from one.
     pub fn source_text(&self) -> Option<&str> {
         self.source.as_ref().map(|s| s.1.as_str())
     }
 
     /// Reads and checks a preset file.
     pub fn read(path: &Path) -> Result<Preset, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|e| InputError::File {
-            path: path.to_path_buf(),
-            line: None,
-            message: format!("cannot read: {e}"),
-        })?;
+        let text = crate::io::input::read_text(path)?;
         Preset::parse(&text, path)
     }
 
     /// Parses and checks a preset text; `path` names it in messages.
     pub fn parse(text: &str, path: &Path) -> Result<Preset, InputError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let preset: Preset = toml::from_str(text).map_err(|e| InputError::toml(path, text, &e))?;
         let mut preset = preset;
         preset.source = Some((path.to_path_buf(), text.to_string()));
@@ -149,6 +157,7 @@ impl Preset {
             stages,
             output,
             source: None,
+            allow_large: false,
         }
     }
 
@@ -228,6 +237,11 @@ impl Preset {
                 s.width,
                 "the sample must be at least 4 largest diameters wide and high",
             ));
+        }
+        if !matches!(self.preparation, PreparationSpec::Packing { .. }) {
+            // What no flag allows: beyond memory, or beyond disk indices.
+            let grains = 1.04 * s.width * s.height / s.psd().mean_area();
+            capacity::check(grains, 1.0, true, "sample.width", s.width)?;
         }
         self.engine.validate()?;
         if self.output.record_every == 0 {
@@ -310,6 +324,30 @@ impl Preset {
         }
     }
 
+    /// Whether the sample of a pluviation or compaction fits (see
+    /// [`capacity`]), for grains of `material` (`None`: circles). Errors
+    /// name `sample.width` with the estimated grains and memory.
+    pub fn check_size(&self, material: Option<&MaterialFile>) -> Result<(), InputError> {
+        if matches!(self.preparation, PreparationSpec::Packing { .. }) {
+            return Ok(()); // counted when the file is read
+        }
+        let disks_per_grain = material.map_or(1.0, |m| {
+            m.grains.iter().map(|g| g.disks.len()).sum::<usize>() as Real
+                / m.grains.len().max(1) as Real
+        });
+        // Pluviation rains 1.04·w·h of solid, compaction less.
+        let s = &self.sample;
+        let grains = 1.04 * s.width * s.height / s.psd().mean_area();
+        capacity::check(
+            grains,
+            disks_per_grain,
+            self.allow_large,
+            "sample.width",
+            s.width,
+        )
+        .map_err(|e| self.locate(e))
+    }
+
     /// The material file (`None` for `circles`), from `library_dir`.
     pub fn material(&self, library_dir: &Path) -> Result<Option<MaterialFile>, InputError> {
         if self.sample.material == "circles" {
@@ -336,6 +374,7 @@ impl Preset {
 
     fn build_unlocated(&self, library_dir: &Path, preset_dir: &Path) -> Result<Run, InputError> {
         let material = self.material(library_dir)?;
+        self.check_size(material.as_ref())?;
         let sample = Sample {
             psd: self.sample.psd(),
             width: self.sample.width,
@@ -373,8 +412,17 @@ impl Preset {
                     preset_dir.join(file)
                 };
                 let p = Packing::read(&path, true)?;
+                let grains = p.grains();
+                let disks = grains.iter().map(|g| g.disks.len()).sum::<usize>() as Real;
+                capacity::check(
+                    grains.len() as Real,
+                    disks / grains.len() as Real,
+                    self.allow_large,
+                    "preparation.file",
+                    grains.len() as Real,
+                )?;
                 let (scene, mut stages) =
-                    recipe::packing(&sample, p.grains(), p.walls(), consolidate.is_some());
+                    recipe::packing(&sample, grains, p.walls(), consolidate.is_some());
                 stages.extend(consolidate);
                 (scene, stages)
             }

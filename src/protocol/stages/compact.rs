@@ -202,7 +202,7 @@ impl Stage for Compact {
                     cycles: st.cycles,
                     e,
                 });
-                rig.record(Self::NAME);
+                rig.record(Self::NAME)?;
                 let ladder = self.mu_factor < 1.0;
                 if ladder && e > self.target_e && st.mu_now * self.mu_factor >= MU_FLOOR {
                     st.mu_now *= self.mu_factor;

@@ -133,7 +133,7 @@ impl Stage for Consolidate {
                 target: st.target,
                 e: rig.void_ratio(),
             });
-            rig.record(Self::NAME);
+            rig.record(Self::NAME)?;
             if rig.d.by_hand {
                 st.held = true;
                 rig.d.paused = true;

@@ -165,7 +165,7 @@ impl Cyclic {
                 });
                 rig.d.loading.csr = c;
             }
-            rig.record(Self::NAME);
+            rig.record(Self::NAME)?;
             let row = rig.d.history.last().expect("a row was just recorded");
             let (r_u, gamma) = (row.r_u, row.gamma);
             rig.event(RunEvent::Reversal {
