@@ -62,6 +62,22 @@ impl InputError {
     }
 
     /// Shorthand for [`InputError::OutOfRange`].
+    /// The same error with its field inside `prefix` (`engine.` + `kn`).
+    pub fn within(self, prefix: &str) -> Self {
+        match self {
+            InputError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => InputError::OutOfRange {
+                field: format!("{prefix}{field}"),
+                value,
+                allowed,
+            },
+            e => e,
+        }
+    }
+
     /// A number far from 1 is shown as `1e308`, not in 309 digits.
     pub fn range(field: &str, value: impl std::fmt::Display, allowed: &str) -> Self {
         let mut value = value.to_string();

@@ -42,7 +42,9 @@ fn non_negative(field: &str, v: Real, unit: &str) -> Result<(), InputError> {
 impl Checkpoint {
     /// Checks every field; the first error names it.
     pub(super) fn check(&self) -> Result<(), InputError> {
-        self.params.validate()?;
+        self.params
+            .validate()
+            .map_err(|e| e.within("checkpoint.sim.params."))?;
         let n_grains = self.specs.len();
         if n_grains == 0 {
             return bad("specs", "[]", "must hold at least one grain");
@@ -257,18 +259,8 @@ impl Checkpoint {
             )
         })?;
         for side in WallSide::ALL {
-            super::build::validate_drive(side, w.drive[side as usize]).map_err(|e| match e {
-                InputError::OutOfRange {
-                    field,
-                    value,
-                    allowed,
-                } => InputError::OutOfRange {
-                    field: format!("checkpoint.sim.{field}"),
-                    value,
-                    allowed,
-                },
-                e => e,
-            })?;
+            super::build::validate_drive(side, w.drive[side as usize])
+                .map_err(|e| e.within("checkpoint.sim."))?;
         }
         finite("walls.speed", &w.speed, "m/s")?;
         finite("walls.force", &w.force, "N")?;

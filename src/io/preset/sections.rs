@@ -209,18 +209,7 @@ impl EngineSpec {
             ));
         }
         // Every value is checked once, by the engine's own rules.
-        self.params().validate().map_err(|err| match err {
-            InputError::OutOfRange {
-                field,
-                value,
-                allowed,
-            } => InputError::OutOfRange {
-                field: format!("engine.{field}"),
-                value,
-                allowed,
-            },
-            o => o,
-        })
+        self.params().validate().map_err(|e| e.within("engine."))
     }
 }
 
