@@ -80,11 +80,20 @@ def compare_file(rel, a, b):
         return d, note
     if name.endswith(".json"):
         ja, jb = strip(unwrap(json.load(open(a)))), strip(unwrap(json.load(open(b))))
+        note = ""
+        if name == "final_state.json" and isinstance(ja.get("sim"), dict) and isinstance(jb.get("sim"), dict):
+            # The last step's forces, kept in checkpoints since issue 15: a
+            # side without them is compared on the rest.
+            for side, other in ((ja, jb), (jb, ja)):
+                for k in ("forces", "wall_forces", "loads"):
+                    if k in side["sim"] and k not in other["sim"]:
+                        del side["sim"][k]
+                        note = " (forces kept since issue 15 on one side only: set aside)"
         if name == "final_state.json" and first_diff(ja, jb) and "sim" in ja and "sim" in jb:
             if set(ja) != set(jb) or first_diff(ja.get("data"), jb.get("data")):
                 d = first_diff(ja["sim"], jb["sim"], "sim")
                 return d, " (run-data layout differs: simulation part compared)"
-        return first_diff(ja, jb), ""
+        return first_diff(ja, jb), note
     if name in ("csr_n.csv", "final_packing.csv", "final_packing.box", "final.vtk"):
         return (None if open(a).read() == open(b).read() else "text differs"), ""
     return None, " (not compared)"
