@@ -165,6 +165,11 @@ fn resume_refuses_an_edited_a_foreign_and_a_truncated_checkpoint() {
     std::fs::write(&ck, good.replacen("\"version\":1", "\"version\":2", 1)).unwrap();
     let e = refused(&["resume", o]);
     assert!(e.contains("version = 2"), "{e}");
+    // An older grainlab's bare body.
+    let body = &good[good.find("\"run\":").unwrap() + 6..good.len() - 2];
+    std::fs::write(&ck, body).unwrap();
+    let e = refused(&["resume", o]);
+    assert!(e.contains("unversioned checkpoint"), "{e}");
     // Cut in half.
     std::fs::write(&ck, &good[..good.len() / 2]).unwrap();
     let e = refused(&["resume", o]);

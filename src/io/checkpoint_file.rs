@@ -66,6 +66,13 @@ pub fn parse(path: &Path, text: &str) -> Result<Loaded, InputError> {
         line,
         message,
     };
+    // Before the envelope, a checkpoint was the bare body.
+    if text.starts_with("{\"sim\":") {
+        return Err(file(
+            None,
+            "an unversioned checkpoint of an older grainlab (before format version 1): it has no checksum and cannot be trusted; rerun from preset.toml".into(),
+        ));
+    }
     let envelope: Envelope = serde_json::from_str(text).map_err(|e| {
         file(
             Some(e.line()),
