@@ -11,7 +11,7 @@
 use super::output::remove_stale_temps;
 use crate::error::InputError;
 use std::io::{Read, Seek, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The lock file's name inside the directory.
 pub const LOCK_FILE: &str = ".grainlab.lock";
@@ -20,14 +20,6 @@ pub const LOCK_FILE: &str = ".grainlab.lock";
 #[derive(Debug)]
 pub struct DirLock {
     _file: std::fs::File,
-    dir: PathBuf,
-}
-
-impl DirLock {
-    /// The locked directory.
-    pub fn dir(&self) -> &Path {
-        &self.dir
-    }
 }
 
 fn err(dir: &Path, message: String) -> InputError {
@@ -86,8 +78,5 @@ pub fn lock(dir: &Path, command: &str) -> Result<DirLock, InputError> {
         .and_then(|()| file.flush())
         .map_err(|e| err(&path, format!("cannot write: {e}")))?;
     remove_stale_temps(dir).map_err(|e| err(dir, format!("cannot clear temporary files: {e}")))?;
-    Ok(DirLock {
-        _file: file,
-        dir: dir.to_path_buf(),
-    })
+    Ok(DirLock { _file: file })
 }

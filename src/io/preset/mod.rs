@@ -240,8 +240,7 @@ impl Preset {
         }
         if !matches!(self.preparation, PreparationSpec::Packing { .. }) {
             // What no flag allows: beyond memory, or beyond disk indices.
-            let grains = 1.04 * s.width * s.height / s.psd().mean_area();
-            capacity::check(grains, 1.0, true, "sample.width", s.width)?;
+            capacity::check(s.estimated_grains(), 1.0, true, "sample.width", s.width)?;
         }
         self.engine.validate()?;
         if self.output.record_every == 0 {
@@ -335,11 +334,9 @@ impl Preset {
             m.grains.iter().map(|g| g.disks.len()).sum::<usize>() as Real
                 / m.grains.len().max(1) as Real
         });
-        // Pluviation rains 1.04·w·h of solid, compaction less.
         let s = &self.sample;
-        let grains = 1.04 * s.width * s.height / s.psd().mean_area();
         capacity::check(
-            grains,
+            s.estimated_grains(),
             disks_per_grain,
             self.allow_large,
             "sample.width",

@@ -56,6 +56,12 @@ impl Default for SampleSpec {
 }
 
 impl SampleSpec {
+    /// About how many grains a pluviation or compaction of this sample
+    /// makes: pluviation rains 1.04·w·h of solid, compaction less.
+    pub fn estimated_grains(&self) -> Real {
+        1.04 * self.width * self.height / self.psd().mean_area()
+    }
+
     /// The size distribution.
     pub fn psd(&self) -> SizeDistribution {
         SizeDistribution {
