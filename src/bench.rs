@@ -93,6 +93,7 @@ pub fn scene(packing: &Path, threads: usize) -> Result<Scene, InputError> {
         params,
         grains,
         walls: p.walls(),
+        cell: None,
     })
 }
 

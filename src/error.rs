@@ -203,4 +203,15 @@ pub enum SimError {
         /// The extent that became non-positive (m).
         extent: Real,
     },
+    /// The periodic cell became too narrow for its grains: a grain would
+    /// meet its own image, or two grains would meet twice.
+    #[error("step {step}: the periodic cell is {width:.3e} m across, narrower than the {needed:.3e} m its grains need (twice the largest grain and the skin); use more grains or stop the deformation earlier")]
+    CellTooNarrow {
+        /// The step.
+        step: u64,
+        /// The cell's smaller width across its sides (m).
+        width: Real,
+        /// The least width (m).
+        needed: Real,
+    },
 }

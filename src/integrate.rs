@@ -4,7 +4,7 @@
 //! grain. Only this module knows that grains are clumps.
 
 use crate::contact::DiskLoad;
-use crate::math::{cross, rotate, sign0, spin_velocity, Real, Vec2};
+use crate::math::{cross, rotate, sign0, spin_velocity, Mat2, Real, Vec2};
 use crate::model::{DiskKin, GrainState};
 
 /// Read-only grain data the integrator needs.
@@ -29,6 +29,10 @@ pub struct StepConsts {
     pub gravity: Vec2,
     /// Local damping `alpha`.
     pub alpha: Real,
+    /// In a periodic cell, its velocity gradient `L`: each grain's centre
+    /// also moves with the mean field, `x ← x + dt·L·x`, and so does each
+    /// disk's build position (then `p − p0` is the non-affine motion).
+    pub affine: Option<Mat2>,
 }
 
 /// The resultant force and torque (about the centre of mass) of the contact
@@ -92,7 +96,11 @@ pub fn integrate_grains(
         }
         s.vel += (k.dt * c.inv_mass[g]) * f;
         s.omega += k.dt * c.inv_inertia[g] * t;
+        let x0 = s.pos;
         s.pos += k.dt * s.vel;
+        if let Some(l) = k.affine {
+            s.pos += k.dt * (l * x0);
+        }
         s.theta += k.dt * s.omega;
         let (d0, d1) = (c.disk_start[g] as usize, c.disk_start[g + 1] as usize);
         if d1 - d0 == 1 {
@@ -100,6 +108,9 @@ pub fn integrate_grains(
             kd.p = s.pos;
             kd.v = s.vel;
             kd.w = s.omega;
+            if let Some(l) = k.affine {
+                kd.p0 += k.dt * (l * kd.p0);
+            }
             worst = larger(worst, (kd.p - kd.p0).norm_squared());
         } else {
             if s.omega != 0.0 {
@@ -108,6 +119,9 @@ pub fn integrate_grains(
             for d in d0..d1 {
                 let kd = &mut kin[d - d_base];
                 place(kd, s, offset[d]);
+                if let Some(l) = k.affine {
+                    kd.p0 += k.dt * (l * kd.p0);
+                }
                 worst = larger(worst, (kd.p - kd.p0).norm_squared());
             }
         }

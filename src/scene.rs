@@ -1,10 +1,10 @@
-//! What a simulation starts from: parameters, grains and (optionally) walls.
-//! A scene builds only what it holds: no walls means no wall contacts, no
-//! servo and no box measurements.
+//! What a simulation starts from: parameters, grains and (optionally) walls
+//! or a periodic cell. A scene builds only what it holds: no walls means no
+//! wall contacts, no servo and no box measurements.
 
 use crate::error::InputError;
 use crate::math::{Real, Vec2};
-use crate::model::{DiskShape, Walls};
+use crate::model::{Cell, DiskShape, Walls};
 use crate::params::Params;
 
 /// The largest length a scene may hold (m): squares of larger ones overflow.
@@ -140,4 +140,6 @@ pub struct Scene {
     pub grains: Vec<GrainSpec>,
     /// The box walls, if the scene has any.
     pub walls: Option<Walls>,
+    /// A periodic cell instead of walls: the grains tile the plane.
+    pub cell: Option<Cell>,
 }

@@ -38,3 +38,27 @@ fn thread_count_does_not_change_bits() {
     assert_eq!(one, run(2), "2 threads differ from 1");
     assert_eq!(one, run(3), "3 threads differ from 1");
 }
+
+fn run_periodic(threads: usize) -> Vec<u64> {
+    let mut sim = Simulation::new(common::periodic_scene(6200, 9, threads)).unwrap();
+    assert_eq!(sim.contacts().blocks(), threads);
+    sim.run(3000).unwrap();
+    assert!(sim.rebuilds() > 3, "rebuilds: {}", sim.rebuilds());
+    assert!(
+        sim.contacts().active_pairs() > 500,
+        "the test must have contacts"
+    );
+    assert!(
+        sim.contacts().images.iter().any(|n| *n != [0, 0]),
+        "the test must have contacts across the cell's sides"
+    );
+    common::state_bits(&sim)
+}
+
+#[test]
+fn periodic_cell_same_bits_on_any_thread_count() {
+    let one = run_periodic(1);
+    assert_eq!(one, run_periodic(1), "two runs differ");
+    assert_eq!(one, run_periodic(2), "2 threads differ from 1");
+    assert_eq!(one, run_periodic(3), "3 threads differ from 1");
+}

@@ -39,6 +39,7 @@ fn undamped_gas_conserves_energy() {
         params,
         grains,
         walls: Some(Walls::new([0.0, side, 0.0, side]).unwrap()),
+        cell: None,
     };
     let mut sim = Simulation::new(scene).unwrap();
     let energy = |sim: &Simulation, before: &[Vec2]| -> f64 {

@@ -29,6 +29,7 @@ fn free_clump_keeps_momentum_and_shape() {
         params: common::dynamic_params(1e-6),
         grains: vec![spec],
         walls: None,
+        cell: None,
     };
     let mut sim = Simulation::new(scene).unwrap();
     let dist =
@@ -65,6 +66,7 @@ fn colliding_clumps_conserve_linear_momentum() {
         params: common::dynamic_params(2e-8),
         grains: vec![a, b],
         walls: None,
+        cell: None,
     };
     let mut sim = Simulation::new(scene).unwrap();
     let momentum = |sim: &Simulation| -> Vec2 {

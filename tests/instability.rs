@@ -186,6 +186,7 @@ fn slow_runaway_is_caught_by_the_energy_balance() {
         walls: Some(
             grainlab::model::Walls::new([-(r - delta), r - delta, -2.0 * r, 2.0 * r]).unwrap(),
         ),
+        cell: None,
     };
     let mut sim = Simulation::new(scene).unwrap();
     let e = sim.run(10_000).expect_err("must go unstable");

@@ -70,6 +70,7 @@ fn every_touching_pair_is_a_candidate_while_grains_flow_and_spin() {
         },
         grains,
         walls: None,
+        cell: None,
     })
     .unwrap();
     let mut touched = 0;
@@ -95,6 +96,7 @@ fn grains_at_rest_never_rebuild_the_list() {
         },
         grains,
         walls: None,
+        cell: None,
     })
     .unwrap();
     let first = sim.rebuilds();

@@ -75,6 +75,7 @@ fn conversion_keeps_areas_and_its_overlaps_relax() {
         params: Params::default(),
         grains: circles_only,
         walls: Some(walls),
+        cell: None,
     };
     // The compaction recipe's growth, conversion and relaxation.
     let mut stages = recipe::circle_growth();
@@ -107,6 +108,7 @@ fn pluviation_switches_gravity_off_afterwards() {
         params: Params::default(),
         grains,
         walls: Some(walls),
+        cell: None,
     };
     assert_eq!(
         scene.params.gravity,

@@ -126,6 +126,7 @@ fn critical_step_per_clump_and_per_disk() {
             GrainSpec::disk(Vec2::new(2.0 * r - 1e-7, 0.0), r),
         ],
         walls: None,
+        cell: None,
     };
     let mut sim = Simulation::new(scene).unwrap();
     sim.step().unwrap();
@@ -165,6 +166,7 @@ fn a_grain_on_a_soft_wall_keeps_the_grain_contact_time_step() {
         },
         grains: vec![GrainSpec::disk(Vec2::new(0.0, r - 1e-8), r)],
         walls: Some(grainlab::model::Walls::new([-0.01, 0.01, 0.0, 0.02]).unwrap()),
+        cell: None,
     };
     let mut sim = Simulation::new(scene).unwrap();
     sim.run(200).unwrap();

@@ -61,6 +61,7 @@ fn size_ratio_ten() {
         params: Params::default(),
         grains,
         walls: Some(Walls::new([0.0, 12e-3, 0.0, 12e-3]).unwrap()),
+        cell: None,
     };
     let sim = consolidate(scene, 20_000);
     bounded(&sim);
@@ -134,6 +135,7 @@ fn a_single_grain() {
         },
         grains: vec![GrainSpec::clump(common::l_clump(1e-3), Vec2::new(0.0, 5e-3)).rotated(0.7)],
         walls: Some(Walls::new([-5e-3, 5e-3, 0.0, 1e-2]).unwrap()),
+        cell: None,
     };
     let mut sim = Simulation::new(scene).unwrap();
     sim.run(200_000).unwrap();
@@ -186,6 +188,7 @@ fn half_radius_overlaps_relax() {
         params: Params::default(),
         grains,
         walls: Some(Walls::new([0.0, w, 0.0, h]).unwrap()),
+        cell: None,
     };
     let mut sim = Simulation::new(scene.clone()).unwrap();
     sim.step().unwrap();

@@ -5,8 +5,8 @@
 
 pub mod law;
 
-use crate::math::{Real, Vec2};
-use crate::model::DiskKin;
+use crate::math::{Mat2, Real, Vec2};
+use crate::model::{cell::image, DiskKin};
 use crate::team::{take_front, Team};
 use law::LawParams;
 
@@ -92,11 +92,25 @@ pub struct WallCandidate {
     pub damp: Real,
 }
 
+/// What the contact law needs of a periodic cell: the cell matrix (for
+/// the images) and the velocity gradient (the mean-field velocity of one
+/// disk relative to the other is `L·branch`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellFrame {
+    /// Cell matrix `H` (m).
+    pub h: Mat2,
+    /// Velocity gradient `L` (1/s).
+    pub l: Mat2,
+}
+
 /// Contact storage, rebuilt with the neighbour list.
 #[derive(Debug, Clone, Default)]
 pub struct Contacts {
     /// Candidate pairs, sorted by `(i, j)`.
     pub pairs: Vec<Pair>,
+    /// In a periodic cell, per pair the image `n` of the cell its second
+    /// disk is met in: the branch is `p_j + H·n − p_i`. Empty otherwise.
+    pub images: Vec<[i8; 2]>,
     /// Forces of the current step, one per pair.
     pub forces: Vec<PairForce>,
     /// Per disk `d`, `disk_pairs[disk_pair_start[d]..disk_pair_start[d+1]]`
@@ -221,7 +235,15 @@ impl Contacts {
     /// later re-sums marked disks from the stored forces by
     /// [`Contacts::gather`], in the same order as one serial scatter. Pairs
     /// not in touch add exact zeros and change no sum, so they mark nothing.
-    pub fn evaluate(&mut self, kin: &[DiskKin], law: &LawParams, team: Option<&Team>) -> bool {
+    ///
+    /// In a periodic cell (`frame`), each pair is met through its image.
+    pub fn evaluate(
+        &mut self,
+        kin: &[DiskKin],
+        law: &LawParams,
+        team: Option<&Team>,
+        frame: Option<&CellFrame>,
+    ) -> bool {
         let nb = self.blocks();
         let (bd, bp) = (&self.block_disk, &self.block_pair);
         let (mut pairs, mut forces, mut loads) = (
@@ -229,35 +251,56 @@ impl Contacts {
             &mut self.forces[..],
             &mut self.loads[..],
         );
+        let mut images = &self.images[..];
+        let periodic = frame.is_some();
         let mut boundary = self.boundary[..nb].iter_mut();
         let parts = (0..nb).map(move |b| {
             let np = (bp[b + 1] - bp[b]) as usize;
             let nd = (bd[b + 1] - bd[b]) as usize;
+            let (img, rest) = images.split_at(if periodic { np } else { 0 });
+            images = rest;
             (
                 take_front(&mut pairs, np),
                 take_front(&mut forces, np),
                 take_front(&mut loads, nd),
+                img,
                 boundary.next().expect("one boundary list per block"),
             )
         });
         crate::team::blocks(
             team,
             parts,
-            |b, (p, f, l, boundary)| {
-                eval_block(
-                    bd[b] as usize,
-                    bd[b + 1] as usize,
-                    p,
-                    f,
-                    l,
+            |b, (p, f, l, img, boundary)| {
+                let block = Block {
+                    d0: bd[b] as usize,
+                    d1: bd[b + 1] as usize,
+                    pairs: p,
+                    forces: f,
+                    loads: l,
                     boundary,
-                    kin,
-                    law,
-                )
+                };
+                match frame {
+                    None => eval_block::<false>(block, &[], &NO_CELL, kin, law),
+                    Some(fr) => eval_block::<true>(block, img, fr, kin, law),
+                }
             },
             |a, b| a || b,
         )
         .unwrap_or(false)
+    }
+
+    /// Replaces the per-pair images (parallel to the pairs just merged).
+    pub fn set_images(&mut self, fresh: &mut Vec<[i8; 2]>) {
+        std::mem::swap(&mut self.images, fresh);
+    }
+
+    /// The lattice vector of pair `k`'s image under `h` (zero without a cell).
+    #[inline]
+    pub fn image_shift(&self, k: usize, h: Option<&Mat2>) -> Vec2 {
+        match (h, self.images.get(k)) {
+            (Some(h), Some(&n)) => image(h, n),
+            _ => Vec2::zeros(),
+        }
     }
 
     /// Re-sums, into `loads` (block `c`'s slice), the disks of block `c`
@@ -353,32 +396,70 @@ impl Contacts {
             + self.wall_forces.capacity() * size_of::<(Vec2, Real)>()
             + self.loads.capacity() * size_of::<DiskLoad>()
             + self.cursor.capacity() * 4
+            + self.images.capacity() * 2
     }
 }
 
-/// One block: disks `d0..d1` (`loads` starts at `d0`) and their pairs.
-#[allow(clippy::too_many_arguments)]
-fn eval_block(
+/// One block's share of the contact storage: disks `d0..d1` (`loads`
+/// starts at `d0`) and their pairs.
+struct Block<'a> {
     d0: usize,
     d1: usize,
-    pairs: &mut [Pair],
-    forces: &mut [PairForce],
-    loads: &mut [DiskLoad],
-    boundary: &mut Vec<u32>,
+    pairs: &'a mut [Pair],
+    forces: &'a mut [PairForce],
+    loads: &'a mut [DiskLoad],
+    boundary: &'a mut Vec<u32>,
+}
+
+/// The frame of a scene without a cell (never read).
+const NO_CELL: CellFrame = CellFrame {
+    h: Mat2::new(0.0, 0.0, 0.0, 0.0),
+    l: Mat2::new(0.0, 0.0, 0.0, 0.0),
+};
+
+/// One block of pairs; `PERIODIC` meets each pair through its image
+/// (`images`, parallel to the block's pairs) and adds the mean-field
+/// velocity `L·branch` to the second disk's.
+fn eval_block<const PERIODIC: bool>(
+    block: Block,
+    images: &[[i8; 2]],
+    frame: &CellFrame,
     kin: &[DiskKin],
     law: &LawParams,
 ) -> bool {
+    let Block {
+        d0,
+        d1,
+        pairs,
+        forces,
+        loads,
+        boundary,
+    } = block;
     boundary.clear();
     loads.fill(DiskLoad::default());
     let mut deep = false;
     let mut gap = Gaps::default();
-    for (pairs, forces) in pairs.chunks_mut(BATCH).zip(forces.chunks_mut(BATCH)) {
-        gap.fill(pairs, kin);
+    for (c, (pairs, forces)) in pairs
+        .chunks_mut(BATCH)
+        .zip(forces.chunks_mut(BATCH))
+        .enumerate()
+    {
+        if PERIODIC {
+            gap.fill_periodic(pairs, &images[c * BATCH..], &frame.h, kin);
+        } else {
+            gap.fill(pairs, kin);
+        }
         for (slot, (p, f)) in pairs.iter_mut().zip(forces.iter_mut()).enumerate() {
             let (i, j) = (p.i as usize, p.j as usize);
             let (a, b) = (&kin[i], &kin[j]);
             let n = Vec2::new(gap.nx[slot], gap.ny[slot]);
-            *f = law::disk_disk(p, a, b, n, gap.overlap[slot], law);
+            *f = if PERIODIC {
+                let mut b = *b;
+                b.v += frame.l * Vec2::new(gap.dx[slot], gap.dy[slot]);
+                law::disk_disk(p, a, &b, n, gap.overlap[slot], law)
+            } else {
+                law::disk_disk(p, a, b, n, gap.overlap[slot], law)
+            };
             if f.delta > 0.0 {
                 deep |= f.delta > p.limit;
                 let (ti, tj) = law::arm_torques(a.r, b.r, f.delta, p.hist);
@@ -439,6 +520,24 @@ impl Gaps {
             self.dy[k] = b.p.y - a.p.y;
             self.rsum[k] = a.r + b.r;
         }
+        self.normals();
+    }
+
+    /// [`Gaps::fill`] with each second disk at its image `h·n`.
+    #[inline(always)]
+    fn fill_periodic(&mut self, pairs: &[Pair], images: &[[i8; 2]], h: &Mat2, kin: &[DiskKin]) {
+        for (k, (p, &n)) in pairs.iter().zip(images).enumerate() {
+            let (a, b) = (&kin[p.i as usize], &kin[p.j as usize]);
+            let shift = image(h, n);
+            self.dx[k] = b.p.x + shift.x - a.p.x;
+            self.dy[k] = b.p.y + shift.y - a.p.y;
+            self.rsum[k] = a.r + b.r;
+        }
+        self.normals();
+    }
+
+    #[inline(always)]
+    fn normals(&mut self) {
         for k in 0..BATCH {
             let (dx, dy) = (self.dx[k], self.dy[k]);
             let dist = (dx * dx + dy * dy).sqrt();

@@ -2,8 +2,9 @@
 //! teleports a wall; it sets a speed and the wall moves by `speed·dt`.
 //! [`servo`] holds walls at a stress; [`constant_volume`] shears the box
 //! at constant area (undrained); [`servo_all`] and [`strain_rates`] are the
-//! drives stages hand to the walls.
+//! drives stages hand to the walls; [`cell`] drives a periodic cell.
 
+pub mod cell;
 pub mod constant_volume;
 pub mod servo;
 

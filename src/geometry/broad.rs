@@ -1,10 +1,22 @@
 //! Broad phase: a uniform cell grid (cell ≥ largest disk diameter + skin)
 //! that finds every disk pair closer than the skin, never testing all pairs.
-//! The grid and scratch buffers are reused across rebuilds.
+//! The grid and scratch buffers are reused across rebuilds. In a periodic
+//! cell the grid is laid over the cell in its own (fractional) coordinates
+//! and wraps around, and each pair comes with the image of its second disk.
 
 use crate::contact::{Pair, WallCandidate};
-use crate::math::{Real, Vec2};
-use crate::model::{DiskKin, Walls};
+use crate::math::{Mat2, Real, Vec2};
+use crate::model::{Cell, DiskKin, Walls};
+
+/// Two disks that would meet through two images of the cell at once: the
+/// cell is too narrow for its grains.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TwoImages {
+    /// First disk.
+    pub i: u32,
+    /// Second disk.
+    pub j: u32,
+}
 
 /// Reusable cell grid and scratch space.
 #[derive(Debug, Clone, Default)]
@@ -13,6 +25,10 @@ pub struct BroadPhase {
     cell_items: Vec<u32>,
     cell_of: Vec<u32>,
     near: Vec<u32>,
+    /// Periodic: each disk's image of the cell, and its place in the cell.
+    own: Vec<[i32; 2]>,
+    wrapped: Vec<Vec2>,
+    near_images: Vec<(u32, [i8; 2])>,
 }
 
 impl BroadPhase {
@@ -117,6 +133,125 @@ impl BroadPhase {
         }
     }
 
+    /// The periodic counterpart of [`BroadPhase::find_pairs`]: every pair
+    /// `i < j` of different grains whose gap is below `skin` through some
+    /// image of the cell, with that image `n` in `images` (the branch is
+    /// `p_j + H·n − p_i`). Disks may lie outside the cell. An error when a
+    /// pair is that close through two images.
+    #[allow(clippy::too_many_arguments)]
+    pub fn find_periodic_pairs(
+        &mut self,
+        kin: &[DiskKin],
+        grain_of: &[u32],
+        skin: Real,
+        cell: &Cell,
+        damp: impl Fn(usize, usize) -> Real,
+        limit: impl Fn(usize, usize) -> Real,
+        out: &mut Vec<Pair>,
+        images: &mut Vec<[i8; 2]>,
+    ) -> Result<(), TwoImages> {
+        out.clear();
+        images.clear();
+        let n = kin.len();
+        if n < 2 {
+            return Ok(());
+        }
+        let h: Mat2 = cell.h;
+        let inv = h.try_inverse().unwrap_or_else(Mat2::zeros);
+        let rmax = kin.iter().map(|k| k.r).fold(0.0, Real::max);
+        let (wx, wy) = cell.widths();
+        let mut size = 2.0 * rmax + skin;
+        let cap = 16.0 * n as Real + 1024.0;
+        while (wx / size).floor().max(1.0) * (wy / size).floor().max(1.0) > cap {
+            size *= 2.0;
+        }
+        let nx = ((wx / size) as usize).max(1);
+        let ny = ((wy / size) as usize).max(1);
+        let ncell = nx * ny;
+
+        // Each disk's own image (which copy of the cell holds it), its
+        // position brought into the cell, and its grid cell.
+        self.cell_start.clear();
+        self.cell_start.resize(ncell + 1, 0);
+        self.cell_of.clear();
+        self.own.clear();
+        self.wrapped.clear();
+        for k in kin {
+            let (m, q) = cell.wrap(&inv, k.p);
+            let s = inv * q;
+            let cx = ((s.x * nx as Real) as usize).min(nx - 1);
+            let cy = ((s.y * ny as Real) as usize).min(ny - 1);
+            let c = (cy * nx + cx) as u32;
+            self.cell_of.push(c);
+            self.own.push(m);
+            self.wrapped.push(q);
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..ncell {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.cell_items.clear();
+        self.cell_items.resize(n, 0);
+        {
+            let mut fill = self.cell_start.clone();
+            for (d, &c) in self.cell_of.iter().enumerate() {
+                self.cell_items[fill[c as usize] as usize] = d as u32;
+                fill[c as usize] += 1;
+            }
+        }
+
+        let mut near: Vec<(u32, [i8; 2])> = std::mem::take(&mut self.near_images);
+        for i in 0..n {
+            let (pi, ri) = (self.wrapped[i], kin[i].r);
+            let c = self.cell_of[i] as usize;
+            let (cx, cy) = ((c % nx) as i64, (c / nx) as i64);
+            near.clear();
+            for dy in -1..=1i64 {
+                let (ky, yy) = wrap_index(cy + dy, ny);
+                for dx in -1..=1i64 {
+                    let (kx, xx) = wrap_index(cx + dx, nx);
+                    let cc = yy * nx + xx;
+                    let shift = h * Vec2::new(kx as Real, ky as Real);
+                    for &j in &self.cell_items
+                        [self.cell_start[cc] as usize..self.cell_start[cc + 1] as usize]
+                    {
+                        let ju = j as usize;
+                        if ju <= i || grain_of[ju] == grain_of[i] {
+                            continue;
+                        }
+                        let reach = ri + kin[ju].r + skin;
+                        if (self.wrapped[ju] + shift - pi).norm_squared() < reach * reach {
+                            let (mi, mj) = (self.own[i], self.own[ju]);
+                            let img = [
+                                (kx as i32 + mi[0] - mj[0]) as i8,
+                                (ky as i32 + mi[1] - mj[1]) as i8,
+                            ];
+                            near.push((j, img));
+                        }
+                    }
+                }
+            }
+            near.sort_unstable();
+            if let Some(w) = near.windows(2).find(|w| w[0].0 == w[1].0) {
+                let j = w[0].0;
+                self.near_images = near;
+                return Err(TwoImages { i: i as u32, j });
+            }
+            for &(j, img) in near.iter() {
+                out.push(Pair {
+                    i: i as u32,
+                    j,
+                    damp: damp(i, j as usize),
+                    limit: limit(i, j as usize),
+                    hist: 0.0,
+                });
+                images.push(img);
+            }
+        }
+        self.near_images = near;
+        Ok(())
+    }
+
     /// Bytes held by the grid and scratch buffers.
     pub fn heap_bytes(&self) -> usize {
         (self.cell_start.capacity()
@@ -124,7 +259,17 @@ impl BroadPhase {
             + self.cell_of.capacity()
             + self.near.capacity())
             * 4
+            + self.own.capacity() * 8
+            + self.wrapped.capacity() * 16
+            + self.near_images.capacity() * 8
     }
+}
+
+/// Grid index `c` (one cell past either end at most) wrapped into
+/// `0..n`, and the number of cell copies it crossed.
+#[inline(always)]
+fn wrap_index(c: i64, n: usize) -> (i64, usize) {
+    (c.div_euclid(n as i64), c.rem_euclid(n as i64) as usize)
 }
 
 /// Appends to `out` (cleared first) every disk whose gap to a wall is below

@@ -22,8 +22,12 @@ pub fn window(sim: &Simulation, inset: Real) -> Option<[Real; 4]> {
 
 /// Void ratio `(A_window − A_solid)/A_solid` inside the window inset by
 /// `inset` (m) from every wall; `None` without walls, when the inset leaves
-/// no window, or when no solid lies in it.
+/// no window, or when no solid lies in it. A periodic cell has no walls
+/// to keep away from: its interior is the whole cell.
 pub fn void_ratio(sim: &Simulation, inset: Real) -> Option<Real> {
+    if sim.cell().is_some() {
+        return super::void_ratio(sim);
+    }
     let win = window(sim, inset)?;
     let grains = sim.grains();
     let kin = &sim.disks().kin;

@@ -24,7 +24,7 @@ fn pair_moment(sim: &Simulation) -> Mat2 {
     let states = &sim.grains().state;
     let mut s = Mat2::zeros();
     for c in sim.pair_contacts() {
-        let l = states[c.grain_b as usize].pos - states[c.grain_a as usize].pos;
+        let l = states[c.grain_b as usize].pos + c.image - states[c.grain_a as usize].pos;
         s += l * c.force_on_a.transpose();
     }
     s
@@ -35,14 +35,20 @@ fn pair_moment(sim: &Simulation) -> Mat2 {
 /// `compute stress/atom NULL pair` sums. Equals the walls' mean stress at
 /// equilibrium; `None` without walls.
 pub fn pair_pressure(sim: &Simulation) -> Option<Real> {
-    let area = sim.walls()?.area() * sim.params().thickness;
+    let area = area(sim)? * sim.params().thickness;
     Some(-pair_moment(sim).trace() / (2.0 * area))
 }
 
 /// Love–Weber average stress of the grains over `area` (m², box area when
 /// `None`): `σ = −(1/(A·t)) Σ_grains Σ_contacts (x_c − X_g) ⊗ f_c`, wall
 /// contacts included. Compression positive; symmetric at equilibrium.
+///
+/// In a periodic cell (and no `area`) it is the cell's own stress of the
+/// last step, measured at the positions its forces were computed at.
 pub fn stress_tensor(sim: &Simulation, area: Option<Real>) -> Option<Mat2> {
+    if let (Some(c), None) = (sim.cell(), area) {
+        return Some(c.stress);
+    }
     let area = area.or_else(|| sim.walls().map(|w| w.area()))?;
     let states = &sim.grains().state;
     let mut s = pair_moment(sim);
@@ -80,10 +86,43 @@ pub fn d50(sim: &Simulation) -> Real {
     crate::prep::psd::area_quantile(&d, 0.5)
 }
 
-/// Void ratio `(A_box − A_solid)/A_solid` with the grains' true areas.
+/// Void ratio `(A_box − A_solid)/A_solid` with the grains' true areas
+/// (the cell's area in a periodic cell).
 pub fn void_ratio(sim: &Simulation) -> Option<Real> {
     let solid: Real = sim.grains().area.iter().sum();
-    sim.walls().map(|w| (w.area() - solid) / solid)
+    area(sim).map(|a| (a - solid) / solid)
+}
+
+/// The area the grains fill (m²): the walls' box or the periodic cell.
+pub fn area(sim: &Simulation) -> Option<Real> {
+    match (sim.walls(), sim.cell()) {
+        (Some(w), _) => Some(w.area()),
+        (None, Some(c)) => Some(c.area()),
+        (None, None) => None,
+    }
+}
+
+/// The sample's extent `(width, height)` strains are measured on (m): the
+/// walls' box, or the periodic cell's `H_xx` and `H_yy`.
+pub fn extent(sim: &Simulation) -> Option<(Real, Real)> {
+    match (sim.walls(), sim.cell()) {
+        (Some(w), _) => Some((w.width(), w.height())),
+        (None, Some(c)) => Some(c.lengths()),
+        (None, None) => None,
+    }
+}
+
+/// The stresses that load the sample `(σ_x, σ_y, τ_xy)` (Pa, compression
+/// positive): the mean stresses of opposite walls (and no shear), or the
+/// periodic cell's stress (its shear part symmetrised).
+pub fn boundary_stresses(sim: &Simulation) -> Option<(Real, Real, Real)> {
+    if let Some(s) = wall_stresses(sim) {
+        return Some((0.5 * (s[0] + s[1]), 0.5 * (s[2] + s[3]), 0.0));
+    }
+    sim.cell().map(|c| {
+        let s = c.stress;
+        (s[(0, 0)], s[(1, 1)], 0.5 * (s[(0, 1)] + s[(1, 0)]))
+    })
 }
 
 /// Coordination of a sample.

@@ -1,10 +1,13 @@
 //! What a scene is made of: grains (rigid clumps of disks) with their mass
-//! properties, and the four walls of the box.
+//! properties, and what bounds them: the four walls of the box, or a
+//! periodic cell.
 
+pub mod cell;
 pub mod clump;
 pub mod grains;
 pub mod walls;
 
+pub use cell::{AxisDrive, Cell, CellDrive, CellServo};
 pub use clump::{DiskShape, MassProperties};
 pub use grains::{DiskKin, Disks, GrainId, GrainState, Grains};
 pub use walls::{Servo, WallDrive, WallSide, Walls};

@@ -96,10 +96,16 @@ pub struct HistoryRow {
     /// Fraction of contact points sliding.
     #[serde(default)]
     pub sliding_fraction: Real,
+    /// Shear stress `τ_xy` of a periodic cell (Pa); 0 with walls.
+    #[serde(default)]
+    pub tau_xy: Real,
+    /// Simple-shear strain `H_xy/H_yy` of a periodic cell; 0 with walls.
+    #[serde(default)]
+    pub gamma_xy: Real,
 }
 
 /// The CSV header, SPEC §7 order.
-pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt,CSR,eps_v,eps_x_total,eps_y_total,eps_v_total,p_contacts,e_interior,Z_mechanical,sliding_fraction";
+pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt,CSR,eps_v,eps_x_total,eps_y_total,eps_v_total,p_contacts,e_interior,Z_mechanical,sliding_fraction,tau_xy,gamma_xy";
 
 impl HistoryRow {
     /// Measures a row against `frame`.
@@ -119,15 +125,15 @@ impl HistoryRow {
         let strains = |(w0, h0): (Real, Real), w: Real, h: Real| {
             (1.0 - w / w0, 1.0 - h / h0, 1.0 - (w * h) / (w0 * h0))
         };
-        let (sx, sy, (ex, ey, ev), total) = match (measure::wall_stresses(sim), sim.walls()) {
-            (Some(s), Some(w)) => (
-                0.5 * (s[0] + s[1]),
-                0.5 * (s[2] + s[3]),
-                strains(reference.stage, w.width(), w.height()),
-                strains(reference.run, w.width(), w.height()),
-            ),
-            _ => (0.0, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)),
-        };
+        let ((sx, sy, txy), (ex, ey, ev), total) =
+            match (measure::boundary_stresses(sim), measure::extent(sim)) {
+                (Some(s), Some((w, h))) => (
+                    s,
+                    strains(reference.stage, w, h),
+                    strains(reference.run, w, h),
+                ),
+                _ => ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)),
+            };
         let (p, q) = (0.5 * (sx + sy), 0.5 * (sy - sx));
         let u = if p0 > 0.0 { p0 - p } else { 0.0 };
         let fabric = measure::fabric(sim);
@@ -159,13 +165,15 @@ impl HistoryRow {
             e_interior: measure::interior::void_ratio(sim, interior_inset).unwrap_or(Real::NAN),
             z_mechanical: fabric.z_mechanical,
             sliding_fraction: fabric.sliding_fraction,
+            tau_xy: txy,
+            gamma_xy: sim.cell().map_or(0.0, |c| c.shear()),
         }
     }
 
     /// The row as CSV.
     pub fn csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.step,
             self.time,
             self.stage,
@@ -192,7 +200,9 @@ impl HistoryRow {
             self.p_contacts,
             self.e_interior,
             self.z_mechanical,
-            self.sliding_fraction
+            self.sliding_fraction,
+            self.tau_xy,
+            self.gamma_xy
         )
     }
 }
@@ -213,6 +223,7 @@ impl HistoryRow {
             ("time step", self.dt),
             ("shear strain", self.gamma),
             ("volumetric strain", self.eps_v),
+            ("shear stress tau_xy", self.tau_xy),
         ]
         .into_iter()
         .find(|(_, v)| !v.is_finite())

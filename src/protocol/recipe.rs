@@ -33,10 +33,26 @@ pub const CONVERT_SHRINK: Real = 0.6;
 /// Compaction: growth steps back to full size after conversion.
 pub const CONVERT_GROW_STEPS: u32 = 8;
 
+/// What bounds a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Boundary {
+    /// Four walls (the paper's box).
+    #[default]
+    Walls,
+    /// A periodic cell of the same size, its corner at the origin: no
+    /// walls to loosen the packing next to them. Pluviation, which needs a
+    /// floor, is not available in it.
+    Periodic,
+}
+
 /// What every recipe needs: the sample's size distribution and box, the
-/// material (`None`: circles), orientation, seed and engine.
+/// material (`None`: circles), orientation, seed and engine, and what
+/// bounds it.
 #[derive(Debug, Clone, Copy)]
 pub struct Sample<'a> {
+    /// Walls or a periodic cell.
+    pub boundary: Boundary,
     /// Grain sizes.
     pub psd: SizeDistribution,
     /// Box width (m).
@@ -62,6 +78,7 @@ pub fn pluviation(s: &Sample, fall: Pluviate) -> (Scene, Vec<StageSpec>) {
         params: s.params,
         grains,
         walls: Some(walls),
+        cell: None,
     };
     (
         scene,
@@ -96,13 +113,42 @@ pub fn compaction(
     }
     stages.push(StageSpec::Compact(compact));
     (
-        Scene {
-            params: s.params,
-            grains,
-            walls: Some(walls),
-        },
+        bounded(
+            Scene {
+                params: s.params,
+                grains,
+                walls: Some(walls),
+                cell: None,
+            },
+            s.boundary,
+        ),
         stages,
     )
+}
+
+/// The scene with its walls turned into a periodic cell of the same box
+/// when `boundary` asks for one (the grains moved with the box's corner to
+/// the origin); unchanged otherwise or without walls.
+pub fn bounded(scene: Scene, boundary: Boundary) -> Scene {
+    let (Boundary::Periodic, Some(w)) = (boundary, &scene.walls) else {
+        return scene;
+    };
+    let corner = crate::math::Vec2::new(w.pos[0], w.pos[2]);
+    let cell = crate::model::Cell::rectangle(w.width(), w.height()).ok();
+    let grains = scene
+        .grains
+        .into_iter()
+        .map(|mut g| {
+            g.pos -= corner;
+            g
+        })
+        .collect();
+    Scene {
+        grains,
+        walls: None,
+        cell,
+        ..scene
+    }
 }
 
 /// The relaxation every recipe ends its preparation steps with.
@@ -171,11 +217,15 @@ pub fn packing(
         Vec::new()
     };
     (
-        Scene {
-            params: s.params,
-            grains,
-            walls,
-        },
+        bounded(
+            Scene {
+                params: s.params,
+                grains,
+                walls,
+                cell: None,
+            },
+            s.boundary,
+        ),
         stages,
     )
 }

@@ -6,9 +6,12 @@
 use super::events::RunEvent;
 use super::history::{Frame, HistoryRow, Reference};
 use super::run::{Liquefaction, RunError};
-use crate::control::servo_all;
+use crate::control::cell::{self as cell_drive, ShearMode};
+use crate::control::constant_volume;
+use crate::control::{servo_all, strain_rates};
 use crate::math::{Real, Vec2};
 use crate::measure;
+use crate::model::WallDrive;
 use crate::prep::build::Orientation;
 use crate::scene::Scene;
 use crate::shapes::library::MaterialFile;
@@ -209,20 +212,111 @@ impl Rig {
         scene
     }
 
-    /// Every wall servo-controlled to `target` (Pa).
+    /// Every wall (or both axes of the cell) servo-controlled to `target` (Pa).
     pub fn set_servo(&mut self, target: Real, max_speed: Real) {
         if let Some(w) = self.sim.walls_mut() {
             servo_all(w, target, max_speed);
         }
+        if let Some(c) = self.sim.cell_mut() {
+            cell_drive::servo_all(c, target, max_speed);
+        }
     }
 
-    /// Both mean wall stresses within `tolerance` of `target`, and the
+    /// The walls (or the cell) held still.
+    pub fn hold_boundary(&mut self) {
+        if let Some(w) = self.sim.walls_mut() {
+            w.drive = [WallDrive::Fixed; 4];
+        }
+        if let Some(c) = self.sim.cell_mut() {
+            cell_drive::hold(c);
+        }
+    }
+
+    /// The walls (or the cell) at strain rates `rate_x`, `rate_y` (1/s,
+    /// compression positive).
+    pub fn set_strain_rates(&mut self, rate_x: Real, rate_y: Real) {
+        if let Some(w) = self.sim.walls_mut() {
+            strain_rates(w, rate_x, rate_y);
+        }
+        if let Some(c) = self.sim.cell_mut() {
+            cell_drive::strain_rates(c, rate_x, rate_y);
+        }
+    }
+
+    /// Sets the drives of one step of undrained shear at `gamma_dot` in
+    /// `direction`, keeping the area at `area0`. Simple shear needs a
+    /// periodic cell ([`Rig::check_shear_mode`]).
+    pub fn shear_undrained(
+        &mut self,
+        mode: ShearMode,
+        gamma_dot: Real,
+        direction: Real,
+        area0: Real,
+    ) {
+        let dt = self.sim.dt();
+        if let Some(w) = self.sim.walls_mut() {
+            constant_volume::shear_at_constant_area(w, gamma_dot, direction, area0, dt);
+        }
+        if let Some(c) = self.sim.cell_mut() {
+            cell_drive::shear_at_constant_area(c, mode, gamma_dot, direction, area0);
+        }
+    }
+
+    /// An error naming `stage` if its shear mode needs a cell the run lacks.
+    pub fn check_shear_mode(&self, stage: &str, mode: ShearMode) -> Result<(), RunError> {
+        if mode == ShearMode::Simple && self.sim.cell().is_none() {
+            return Err(stage_err(
+                stage,
+                "shear = \"simple\" needs a periodic cell (sample.boundary = \"periodic\"): walls can only shear in pure shear",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Mean stress `p'` now (Pa): the mean of the four walls, or of the
+    /// cell's normal stresses.
+    pub fn mean_stress(&self) -> Real {
+        if let Some(s) = measure::wall_stresses(&self.sim) {
+            return 0.25 * s.iter().sum::<Real>();
+        }
+        measure::boundary_stresses(&self.sim).map_or(0.0, |(sx, sy, _)| 0.5 * (sx + sy))
+    }
+
+    /// `(p', τ)` now for shear in `mode` (Pa): `τ = (σ_y − σ_x)/2` in pure
+    /// shear, `τ_xy` in simple shear.
+    pub fn shear_stress(&self, mode: ShearMode) -> (Real, Real) {
+        let (sx, sy, txy) = measure::boundary_stresses(&self.sim).unwrap_or((0.0, 0.0, 0.0));
+        let p = 0.5 * (sx + sy);
+        match mode {
+            ShearMode::Pure => (p, 0.5 * (sy - sx)),
+            ShearMode::Simple => (p, txy),
+        }
+    }
+
+    /// The shear strain of the stage in `mode`: `ε_y − ε_x` since the
+    /// stage began, or the cell's simple shear less `shear0`, its value
+    /// when the stage began.
+    pub fn shear_strain(&self, mode: ShearMode, shear0: Real) -> Real {
+        match (mode, self.sim.cell()) {
+            (ShearMode::Simple, Some(c)) => c.shear() - shear0,
+            _ => {
+                let (ex, ey, _) = self.stage_strains();
+                ey - ex
+            }
+        }
+    }
+
+    /// The cell's simple-shear strain now (0 with walls).
+    pub fn cell_shear(&self) -> Real {
+        self.sim.cell().map_or(0.0, |c| c.shear())
+    }
+
+    /// Both mean boundary stresses within `tolerance` of `target`, and the
     /// unbalanced-force ratio below `ubf`.
     pub fn at_equilibrium(&self, target: Real, tolerance: Real, ubf: Real) -> bool {
-        let Some(s) = measure::wall_stresses(&self.sim) else {
+        let Some((sx, sy, _)) = measure::boundary_stresses(&self.sim) else {
             return false;
         };
-        let (sx, sy) = (0.5 * (s[0] + s[1]), 0.5 * (s[2] + s[3]));
         (sx - target).abs() <= tolerance * target
             && (sy - target).abs() <= tolerance * target
             && measure::unbalanced_force_ratio(&self.sim) < ubf
@@ -238,20 +332,25 @@ impl Rig {
                 "needs a consolidated sample: put a consolidate or compact stage before it",
             ));
         }
-        let Some(w) = self.sim.walls() else {
-            return Err(stage_err(stage, "needs walls"));
+        let Some(area) = measure::area(&self.sim) else {
+            return Err(stage_err(stage, "needs walls or a periodic cell"));
         };
-        Ok((w.area(), measure::d50(&self.sim)))
+        Ok((area, measure::d50(&self.sim)))
     }
 
     /// The message of a servo stage that ran out of steps.
     pub fn not_reached(&self, target: Real, max_steps: u64) -> String {
-        let s = measure::wall_stresses(&self.sim).unwrap_or([0.0; 4]);
-        format!(
-            "did not reach {target:.0} Pa at equilibrium in {max_steps} steps: wall stresses {:.0?} Pa, unbalanced-force ratio {:.2e}",
-            s,
-            measure::unbalanced_force_ratio(&self.sim)
-        )
+        let ubf = measure::unbalanced_force_ratio(&self.sim);
+        match (measure::wall_stresses(&self.sim), measure::boundary_stresses(&self.sim)) {
+            (None, Some((sx, sy, _))) => format!(
+                "did not reach {target:.0} Pa at equilibrium in {max_steps} steps: cell stresses \
+                 sigma_x {sx:.0} Pa, sigma_y {sy:.0} Pa, unbalanced-force ratio {ubf:.2e}"
+            ),
+            (s, _) => format!(
+                "did not reach {target:.0} Pa at equilibrium in {max_steps} steps: wall stresses {:.0?} Pa, unbalanced-force ratio {ubf:.2e}",
+                s.unwrap_or([0.0; 4])
+            ),
+        }
     }
 
     /// Inset of the interior window from every wall now (m).
@@ -283,9 +382,10 @@ impl Rig {
     }
 }
 
-/// The box `(width, height)` of a simulation, `(1, 1)` without walls.
+/// The box `(width, height)` of a simulation (the cell's lengths in a
+/// periodic one), `(1, 1)` with neither.
 pub(crate) fn box_size(sim: &Simulation) -> (Real, Real) {
-    sim.walls().map_or((1.0, 1.0), |w| (w.width(), w.height()))
+    measure::extent(sim).unwrap_or((1.0, 1.0))
 }
 
 /// A stage's error.

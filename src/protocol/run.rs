@@ -656,11 +656,11 @@ impl Run {
                 return bad(field, v.to_string(), "must be finite and >= 0");
             }
         }
-        if stage.is_some() && c.sim.walls().is_none() {
+        if stage.is_some() && c.sim.walls().is_none() && c.sim.cell().is_none() {
             return bad(
                 "sim.walls",
                 "null".into(),
-                "must be the box walls: every stage of a run acts on them",
+                "must be the box walls or a periodic cell: every stage of a run acts on one",
             );
         }
         Ok(Run {

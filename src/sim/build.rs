@@ -4,6 +4,7 @@
 use super::blocks::team;
 use super::checkpoint::CheckpointGrain;
 use super::*;
+use crate::model::Cell;
 
 /// Appends a grain (state and fixed part, disk offsets about its centre of
 /// mass) and its disks.
@@ -84,8 +85,24 @@ impl Simulation {
             params,
             grains: specs,
             walls,
+            cell,
         } = scene;
         params.validate()?;
+        if cell.is_some() && walls.is_some() {
+            return Err(InputError::Scene(
+                "a scene has walls or a periodic cell, not both".into(),
+            ));
+        }
+        if let Some(c) = &cell {
+            Cell::check(c)?;
+            if params.gravity != Vec2::zeros() {
+                return Err(InputError::range(
+                    "gravity",
+                    format!("{:?}", params.gravity),
+                    "must be 0 in a periodic cell (it has no up: grains would fall for ever)",
+                ));
+            }
+        }
         if specs.is_empty() {
             return Err(InputError::Scene("the scene has no grains".into()));
         }
@@ -157,9 +174,14 @@ impl Simulation {
             grains,
             disks,
             walls,
+            cell_build_h: cell.as_ref().map_or(Mat2::zeros(), |c| c.h),
+            cell,
+            cell_min_width: 0.0,
+            cell_reach: 0.0,
             contacts: Contacts::default(),
             broad: BroadPhase::default(),
             fresh_pairs: Vec::new(),
+            fresh_images: Vec::new(),
             fresh_walls: Vec::new(),
             wall_build_pos: [0.0; 4],
             skin: params.skin_factor * mean_d,
@@ -188,7 +210,11 @@ impl Simulation {
             );
         }
         sim.contacts.loads.resize(n_disks, Default::default());
-        sim.rebuild();
+        if sim.cell.is_some() {
+            sim.set_cell_limits();
+        }
+        sim.rebuild()
+            .map_err(|e| InputError::Scene(e.to_string()))?;
         sim.team = team(sim.contacts.blocks())?;
         sim.dt = match params.dt {
             TimeStep::Fixed(dt) => dt,
@@ -220,9 +246,14 @@ impl Simulation {
             grains,
             disks,
             walls: c.walls,
+            cell: c.cell,
+            cell_build_h: c.cell_build_h,
+            cell_min_width: 0.0,
+            cell_reach: 0.0,
             contacts: Contacts::default(),
             broad: BroadPhase::default(),
             fresh_pairs: c.pairs,
+            fresh_images: c.images,
             fresh_walls: c.wall_candidates,
             wall_build_pos: c.wall_build_pos,
             skin: c.skin,
@@ -240,7 +271,11 @@ impl Simulation {
             rebuilt: false,
         };
         sim.contacts.merge_pairs(&mut sim.fresh_pairs, n);
+        sim.contacts.set_images(&mut sim.fresh_images);
         sim.contacts.set_walls(&mut sim.fresh_walls, n);
+        if sim.cell.is_some() {
+            sim.set_cell_limits();
+        }
         sim.contacts.forces = c.forces;
         sim.contacts.wall_forces = c.wall_forces;
         sim.contacts.loads = c.loads;
@@ -271,6 +306,7 @@ impl Simulation {
             params: self.params,
             grains,
             walls: self.walls.clone(),
+            cell: self.cell.clone(),
         }
     }
 }

@@ -16,6 +16,14 @@ pub struct Checkpoint {
     pub(super) build_pos: Vec<Vec2>,
     pub(super) walls: Option<Walls>,
     pub(super) wall_build_pos: [Real; 4],
+    /// The periodic cell, its matrix at the last build, and the image of
+    /// each pair (all absent in a walled scene).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(super) cell: Option<crate::model::Cell>,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub(super) cell_build_h: Mat2,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub(super) images: Vec<[i8; 2]>,
     pub(super) pairs: Vec<Pair>,
     pub(super) wall_candidates: Vec<WallCandidate>,
     /// The last step's force of each pair, of each wall candidate and the
@@ -34,10 +42,18 @@ pub struct Checkpoint {
     pub(super) rebuilds: u64,
 }
 
+fn is_zero(m: &Mat2) -> bool {
+    *m == Mat2::zeros()
+}
+
 impl Checkpoint {
     /// The box walls, if the scene has them.
     pub fn walls(&self) -> Option<&Walls> {
         self.walls.as_ref()
+    }
+    /// The periodic cell, if the scene is one.
+    pub fn cell(&self) -> Option<&crate::model::Cell> {
+        self.cell.as_ref()
     }
 }
 
@@ -72,9 +88,14 @@ impl Simulation {
             grains: self.grains.clone(),
             disks: self.disks.clone(),
             walls: self.walls.clone(),
+            cell: self.cell.clone(),
+            cell_build_h: self.cell_build_h,
+            cell_min_width: self.cell_min_width,
+            cell_reach: self.cell_reach,
             contacts: self.contacts.clone(),
             broad: self.broad.clone(),
             fresh_pairs: self.fresh_pairs.clone(),
+            fresh_images: self.fresh_images.clone(),
             fresh_walls: self.fresh_walls.clone(),
             wall_build_pos: self.wall_build_pos,
             skin: self.skin,
@@ -114,6 +135,9 @@ impl Simulation {
             build_pos: d.kin.iter().map(|k| k.p0).collect(),
             walls: self.walls.clone(),
             wall_build_pos: self.wall_build_pos,
+            cell: self.cell.clone(),
+            cell_build_h: self.cell_build_h,
+            images: self.contacts.images.clone(),
             pairs: self.contacts.pairs.clone(),
             wall_candidates: self.contacts.walls.clone(),
             forces: self.contacts.forces.clone(),

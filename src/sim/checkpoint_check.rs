@@ -5,6 +5,7 @@
 
 use super::checkpoint::Checkpoint;
 use super::*;
+use crate::model::AxisDrive;
 use crate::scene::MAX_LENGTH;
 
 /// `Err` naming `checkpoint.sim.FIELD`, its value and what is allowed.
@@ -74,6 +75,7 @@ impl Checkpoint {
         }
         self.check_pairs(&grain_of_disk)?;
         self.check_walls(n_disks)?;
+        self.check_cell()?;
         self.check_forces(n_disks)?;
         positive("dt", self.dt, "s")?;
         non_negative("time", self.time, "s")?;
@@ -229,6 +231,78 @@ impl Checkpoint {
         }
         for (k, l) in self.loads.iter().enumerate() {
             finite(&format!("loads[{k}]"), &[l.f.x, l.f.y, l.t], "N, N·m")?;
+        }
+        Ok(())
+    }
+
+    /// The cell (never with walls), its build matrix and one image per pair.
+    fn check_cell(&self) -> Result<(), InputError> {
+        let Some(c) = &self.cell else {
+            if !self.images.is_empty() {
+                return bad(
+                    "images",
+                    format!("{} images", self.images.len()),
+                    "must be empty without a periodic cell",
+                );
+            }
+            return Ok(());
+        };
+        if self.walls.is_some() {
+            return bad("cell", "a cell", "must be null: the checkpoint has walls");
+        }
+        c.check().map_err(|e| e.within("checkpoint.sim."))?;
+        let h0 = self.cell_build_h;
+        if !(h0.iter().all(|v| v.is_finite()) && h0.determinant() > 0.0) {
+            return bad(
+                "cell_build_h",
+                format!("{:?}", h0.as_slice()),
+                "must be finite with a positive area (m^2)",
+            );
+        }
+        finite("cell.stress", c.stress.as_slice(), "Pa")?;
+        finite("cell.modulus", &c.modulus, "Pa")?;
+        for (k, d) in [c.drive.x, c.drive.y].into_iter().enumerate() {
+            let field = format!("cell.drive.{}", ["x", "y"][k]);
+            let ok = match d {
+                AxisDrive::Fixed => true,
+                AxisDrive::Rate(r) => r.is_finite(),
+                AxisDrive::Area(a) => a.is_finite() && a > 0.0,
+                AxisDrive::Servo(s) => {
+                    s.target.is_finite()
+                        && s.target > 0.0
+                        && s.gain > 0.0
+                        && s.gain <= 1.0
+                        && s.max_rate.is_finite()
+                        && s.max_rate > 0.0
+                }
+            };
+            if !ok {
+                return bad(
+                    &field,
+                    format!("{d:?}"),
+                    "must be fixed, a finite rate, an area > 0 or a servo with target > 0, gain in (0, 1] and max_rate > 0",
+                );
+            }
+        }
+        finite("cell.drive.shear_rate", &[c.drive.shear_rate], "1/s")?;
+        if self.images.len() != self.pairs.len() {
+            return bad(
+                "images",
+                format!("{} images", self.images.len()),
+                &format!("must hold one image per pair ({})", self.pairs.len()),
+            );
+        }
+        if let Some((k, n)) = self
+            .images
+            .iter()
+            .enumerate()
+            .find(|(_, n)| n[0].abs() > 3 || n[1].abs() > 3)
+        {
+            return bad(
+                &format!("images[{k}]"),
+                format!("{n:?}"),
+                "must be within [-3, 3]",
+            );
         }
         Ok(())
     }

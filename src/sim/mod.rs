@@ -9,20 +9,22 @@
 //!    blocks, add the wall contacts, take a leapfrog step of each grain and
 //!    place its disks (parallel over the same blocks);
 //! 4. `apply_controllers` — sum the wall forces, set wall speeds from their
-//!    drives, move the walls; refresh the automatic time step when due;
+//!    drives, move the walls (or, in a periodic cell, deform the cell and
+//!    set its next velocity gradient from the stress measured between
+//!    stages 2 and 3); refresh the automatic time step when due;
 //! 5. `measure` — the periodic energy-balance check for instability.
 //!
 //! Stages 2 and 3 are the only parallel ones; they run on a [`Team`] whose
 //! helpers spin between stages instead of falling asleep.
 
-use crate::contact::{law, law::LawParams, Contacts, Pair, WallCandidate};
+use crate::contact::{law, law::LawParams, CellFrame, Contacts, Pair, WallCandidate};
 use crate::control::drive_walls;
 use crate::error::{InputError, SimError};
 use crate::geometry::{find_wall_candidates, BroadPhase};
 use crate::integrate::{contact_resultant, integrate_grains, place, GrainConsts, StepConsts};
-use crate::math::{rotate, Real, Vec2};
+use crate::math::{rotate, Mat2, Real, Vec2};
 use crate::model::{
-    clump, DiskKin, DiskShape, Disks, GrainState, Grains, WallDrive, WallSide, Walls,
+    clump, Cell, DiskKin, DiskShape, Disks, GrainState, Grains, WallDrive, WallSide, Walls,
 };
 use crate::params::{Params, TimeStep};
 use crate::scene::{GrainSpec, Scene};
@@ -32,6 +34,7 @@ use std::time::{Duration, Instant};
 
 mod blocks;
 mod build;
+mod cell;
 mod checkpoint;
 mod checkpoint_check;
 mod guard;
@@ -50,9 +53,20 @@ pub struct Simulation {
     grains: Grains,
     disks: Disks,
     walls: Option<Walls>,
+    /// The periodic cell, when the scene is one (never with walls).
+    cell: Option<Cell>,
+    /// The cell matrix at the last neighbour build.
+    cell_build_h: Mat2,
+    /// The least width the cell may have: twice the largest grain's
+    /// diameter and the skin (m).
+    cell_min_width: Real,
+    /// The longest reach of a candidate pair, `2·r_max + skin` (m; 0
+    /// without a cell).
+    cell_reach: Real,
     contacts: Contacts,
     broad: BroadPhase,
     fresh_pairs: Vec<Pair>,
+    fresh_images: Vec<[i8; 2]>,
     fresh_walls: Vec<WallCandidate>,
     wall_build_pos: [Real; 4],
     skin: Real,
@@ -88,9 +102,12 @@ impl Simulation {
     /// One step: the stages in order.
     fn advance(&mut self) -> Result<(), SimError> {
         let t0 = Instant::now();
-        self.update_neighbors();
+        self.update_neighbors()?;
         let t1 = Instant::now();
         let deep = self.compute_contacts();
+        if self.cell.is_some() {
+            self.measure_cell();
+        }
         let t2 = Instant::now();
         self.integrate(deep)?;
         let t3 = Instant::now();
@@ -109,7 +126,7 @@ impl Simulation {
         Ok(())
     }
 
-    fn update_neighbors(&mut self) {
+    fn update_neighbors(&mut self) -> Result<(), SimError> {
         let disp = self.max_disp2.sqrt();
         let wall_disp = match &self.walls {
             Some(w) => (0..4)
@@ -117,36 +134,70 @@ impl Simulation {
                 .fold(0.0, Real::max),
             None => 0.0,
         };
-        self.rebuilt = 2.0 * disp >= self.skin || disp + wall_disp >= self.skin;
+        // A cell's affine strain since the build changes a branch of length
+        // up to the largest reach by at most ‖A − I‖ times that reach.
+        let cell_disp = self.cell_displacement();
+        self.rebuilt = 2.0 * disp + cell_disp >= self.skin || disp + wall_disp >= self.skin;
         if self.rebuilt {
-            self.rebuild();
+            self.rebuild()?;
         }
+        Ok(())
     }
 
-    /// Rebuilds the candidate lists now, keeping contact history.
-    fn rebuild(&mut self) {
+    /// Rebuilds the candidate lists now, keeping contact history. In a
+    /// periodic cell the grains are first brought back into the cell.
+    fn rebuild(&mut self) -> Result<(), SimError> {
+        if self.cell.is_some() {
+            self.wrap_grains()?;
+        }
         let damping = self.params.damping;
         let (kn, k_wall) = (self.params.kn, self.params.k_wall);
         let inv_mass = &self.grains.inv_mass;
         let grain_of = &self.disks.grain;
         let grain_radius = &self.disks.grain_radius;
-        self.broad.find_pairs(
-            &self.disks.kin,
-            grain_of,
-            self.skin,
-            |i, j| {
-                let s = inv_mass[grain_of[i] as usize] + inv_mass[grain_of[j] as usize];
-                if s > 0.0 {
-                    damping.coefficient(1.0 / s, kn)
-                } else {
-                    0.0
+        let damp = |i: usize, j: usize| {
+            let s = inv_mass[grain_of[i] as usize] + inv_mass[grain_of[j] as usize];
+            if s > 0.0 {
+                damping.coefficient(1.0 / s, kn)
+            } else {
+                0.0
+            }
+        };
+        let limit = |i: usize, j: usize| grain_radius[i].max(grain_radius[j]);
+        match &self.cell {
+            None => self.broad.find_pairs(
+                &self.disks.kin,
+                grain_of,
+                self.skin,
+                damp,
+                limit,
+                &mut self.fresh_pairs,
+            ),
+            Some(cell) => {
+                let found = self.broad.find_periodic_pairs(
+                    &self.disks.kin,
+                    grain_of,
+                    self.skin,
+                    cell,
+                    damp,
+                    limit,
+                    &mut self.fresh_pairs,
+                    &mut self.fresh_images,
+                );
+                if found.is_err() {
+                    let (wx, wy) = cell.widths();
+                    return Err(SimError::CellTooNarrow {
+                        step: self.step,
+                        width: wx.min(wy),
+                        needed: self.cell_min_width,
+                    });
                 }
-            },
-            |i, j| grain_radius[i].max(grain_radius[j]),
-            &mut self.fresh_pairs,
-        );
+                self.cell_build_h = cell.h;
+            }
+        }
         let n = self.disks.len();
         self.contacts.merge_pairs(&mut self.fresh_pairs, n);
+        self.contacts.set_images(&mut self.fresh_images);
         self.fresh_walls.clear();
         if let Some(w) = &self.walls {
             let mass = &self.grains.mass;
@@ -174,6 +225,7 @@ impl Simulation {
         }
         self.max_disp2 = 0.0;
         self.rebuilds += 1;
+        Ok(())
     }
 
     /// Returns whether some pair overlaps by more than its limit (the larger
@@ -185,8 +237,9 @@ impl Simulation {
             mu: self.params.mu,
             dt: self.dt,
         };
+        let frame = self.cell.as_ref().map(|c| CellFrame { h: c.h, l: c.l });
         self.contacts
-            .evaluate(&self.disks.kin, &law, self.team.as_ref())
+            .evaluate(&self.disks.kin, &law, self.team.as_ref(), frame.as_ref())
     }
 
     /// Refreshes the automatic time step, from this step's contacts, for the
@@ -251,6 +304,9 @@ impl Simulation {
                 self.step,
             )?;
         }
+        if self.cell.is_some() {
+            self.drive_cell()?;
+        }
         Ok(())
     }
 
@@ -275,6 +331,7 @@ impl Simulation {
                 dt: self.dt,
                 gravity: self.params.gravity,
                 alpha: self.params.local_damping,
+                affine: self.cell.as_ref().map(|c| c.l),
             },
             k_wall: self.params.k_wall,
         };
@@ -327,6 +384,14 @@ impl Simulation {
     /// Mutable walls (to change their drives between steps).
     pub fn walls_mut(&mut self) -> Option<&mut Walls> {
         self.walls.as_mut()
+    }
+    /// The periodic cell, if the scene is one.
+    pub fn cell(&self) -> Option<&Cell> {
+        self.cell.as_ref()
+    }
+    /// The mutable cell (to change its drive between steps).
+    pub fn cell_mut(&mut self) -> Option<&mut Cell> {
+        self.cell.as_mut()
     }
     /// Contact storage of the current step.
     pub fn contacts(&self) -> &Contacts {

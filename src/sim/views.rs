@@ -33,6 +33,9 @@ pub struct ContactView {
     pub point: Vec2,
     /// Unit normal from `a` to `b` at the current positions (for drawing).
     pub normal: Vec2,
+    /// In a periodic cell, the lattice vector of the image of the cell `b`
+    /// is met in (`b` sits at its position plus this); zero otherwise.
+    pub image: Vec2,
     /// Force on `a` (N) as evaluated this step; `b` gets the opposite.
     pub force_on_a: Vec2,
     /// Normal force, compression positive (N), as evaluated.
@@ -60,15 +63,19 @@ impl Simulation {
     /// The grain–grain contacts in touch (overlap > 0) this step.
     pub fn pair_contacts(&self) -> impl Iterator<Item = ContactView> + '_ {
         let kin = &self.disks.kin;
+        let h = self.cell.as_ref().map(|c| c.h);
         self.contacts
             .pairs
             .iter()
             .zip(&self.contacts.forces)
-            .filter(|(_, f)| f.delta > 0.0)
-            .map(move |(p, f)| {
+            .enumerate()
+            .filter(|(_, (_, f))| f.delta > 0.0)
+            .map(move |(k, (p, f))| {
                 let (a, b) = (kin[p.i as usize], kin[p.j as usize]);
-                let normal = (b.p - a.p).normalize();
+                let image = self.contacts.image_shift(k, h.as_ref());
+                let normal = (b.p + image - a.p).normalize();
                 ContactView {
+                    image,
                     disk_a: p.i,
                     disk_b: p.j,
                     grain_a: self.disks.grain[p.i as usize],

@@ -93,7 +93,20 @@ pub fn settling_scene(n: usize, seed: u64, threads: usize) -> Scene {
         },
         grains,
         walls: Some(walls),
+        cell: None,
     }
+}
+
+/// [`settling_scene`] in a periodic cell of the same box, without gravity
+/// (a cell has no up), both axes servo-controlled to 20 kPa.
+pub fn periodic_scene(n: usize, seed: u64, threads: usize) -> Scene {
+    let mut scene = settling_scene(n, seed, threads);
+    let w = scene.walls.take().unwrap();
+    let mut cell = grainlab::model::Cell::rectangle(w.width(), w.height()).unwrap();
+    grainlab::control::cell::servo_all(&mut cell, 2e4, 0.5);
+    scene.cell = Some(cell);
+    scene.params.gravity = Vec2::zeros();
+    scene
 }
 
 /// A square lattice of `n × n` equal disks of radius `r` overlapping their
@@ -118,6 +131,7 @@ pub fn square_lattice(n: usize, r: f64, overlap: f64, params: Params) -> Scene {
         params,
         grains,
         walls: Some(Walls::new([0.0, side, 0.0, side]).unwrap()),
+        cell: None,
     }
 }
 
@@ -134,6 +148,11 @@ pub fn state_bits(sim: &Simulation) -> Vec<u64> {
     }
     if let Some(w) = sim.walls() {
         for x in w.pos {
+            v.push(x.to_bits());
+        }
+    }
+    if let Some(c) = sim.cell() {
+        for x in c.h.iter().chain(c.stress.iter()) {
             v.push(x.to_bits());
         }
     }

@@ -17,7 +17,7 @@ use crate::error::InputError;
 use crate::io::Packing;
 use crate::math::Real;
 use crate::prep::capacity;
-use crate::protocol::recipe::{self, Sample};
+use crate::protocol::recipe::{self, Boundary, Sample};
 use crate::protocol::stages::{compact::Compact, pluviate::Pluviate};
 use crate::protocol::{Run, StageSpec};
 use crate::shapes::library::{self, MaterialFile};
@@ -231,6 +231,15 @@ impl Preset {
             ));
         }
         s.psd().validate()?;
+        if s.boundary == Boundary::Periodic
+            && matches!(self.preparation, PreparationSpec::Pluviation { .. })
+        {
+            return Err(InputError::range(
+                "sample.boundary",
+                "\"periodic\"",
+                "must be \"walls\" for a pluviation, which needs a floor to rain onto; use preparation.kind = \"compaction\" or a packing in a periodic cell",
+            ));
+        }
         if s.width < 4.0 * s.d_max || s.height < 4.0 * s.d_max {
             return Err(InputError::range(
                 "sample.width",
@@ -373,6 +382,7 @@ impl Preset {
         let material = self.material(library_dir)?;
         self.check_size(material.as_ref())?;
         let sample = Sample {
+            boundary: self.sample.boundary,
             psd: self.sample.psd(),
             width: self.sample.width,
             height: self.sample.height,

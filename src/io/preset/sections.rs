@@ -8,6 +8,7 @@ use crate::math::Real;
 use crate::params::{DtMode, MassModel, NormalDamping, Params, TimeStep};
 use crate::prep::build::Orientation;
 use crate::prep::psd::SizeDistribution;
+use crate::protocol::recipe::Boundary;
 use crate::protocol::stages::compact::{Compact, Measure};
 use crate::protocol::stages::{consolidate::Consolidate, pluviate::Pluviate};
 use serde::{Deserialize, Serialize};
@@ -36,6 +37,9 @@ pub struct SampleSpec {
     /// Inset of the interior window where `e_interior` is measured, from
     /// every wall, in D50 of the grains, ≥ 0. Default 2.
     pub interior_inset: Real,
+    /// `"walls"` (the paper's box) or `"periodic"` (a periodic cell of
+    /// the same size, no walls; not with pluviation). Default walls.
+    pub boundary: Boundary,
 }
 
 impl Default for SampleSpec {
@@ -51,6 +55,7 @@ impl Default for SampleSpec {
             d_max: p.d_max,
             orientation: Orientation::Random,
             interior_inset: crate::protocol::rig::INTERIOR_INSET_D50,
+            boundary: Boundary::Walls,
         }
     }
 }

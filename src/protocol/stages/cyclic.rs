@@ -5,10 +5,9 @@
 //! a change applies at the next reversal.
 
 use super::{check, Stage};
-use crate::control::constant_volume::shear_at_constant_area;
+use crate::control::cell::ShearMode;
 use crate::error::InputError;
 use crate::math::Real;
-use crate::measure;
 use crate::protocol::events::{Criterion, RunEvent};
 use crate::protocol::rig::Rig;
 use crate::protocol::run::{Liquefaction, RunError};
@@ -30,6 +29,9 @@ pub struct Cyclic {
     pub inertial: Real,
     /// Slowest speed near the peak, as a fraction of the fastest, (0, 1]. Default 0.05.
     pub min_speed: Real,
+    /// `"pure"` (the paper's: walls or a cell) or `"simple"` shear (a
+    /// periodic cell only). Default pure.
+    pub shear: ShearMode,
 }
 
 impl Default for Cyclic {
@@ -41,6 +43,7 @@ impl Default for Cyclic {
             strain_limit: 0.15,
             inertial: 1e-3,
             min_speed: 0.05,
+            shear: ShearMode::Pure,
         }
     }
 }
@@ -58,6 +61,9 @@ pub struct CyclicState {
     pub e0: Real,
     /// Largest inertial number reached.
     pub inertial_max: Real,
+    /// The cell's simple shear when cycling began.
+    #[serde(default)]
+    pub shear0: Real,
 }
 
 impl Stage for Cyclic {
@@ -106,7 +112,9 @@ impl Stage for Cyclic {
     }
 
     fn enter(&self, st: &mut CyclicState, rig: &mut Rig) -> Result<(), RunError> {
+        rig.check_shear_mode(Self::NAME, self.shear)?;
         (st.area0, st.d50) = rig.undrained_start(Self::NAME)?;
+        st.shear0 = rig.cell_shear();
         st.direction = 1.0;
         rig.d.loading.csr = rig.d.loading.pending_csr.take().unwrap_or(self.csr);
         st.e0 = rig.void_ratio();
@@ -132,7 +140,11 @@ impl Stage for Cyclic {
 
     fn describe(&self, _st: Option<&CyclicState>, rig: &Rig) -> String {
         format!(
-            "undrained cyclic shear at CSR {:.3} until R_u >= {} or |gamma| > {:.0} %",
+            "undrained cyclic {} shear at CSR {:.3} until R_u >= {} or |gamma| > {:.0} %",
+            match self.shear {
+                ShearMode::Pure => "pure",
+                ShearMode::Simple => "simple",
+            },
             rig.d.loading.csr,
             self.ru_limit,
             self.strain_limit * 100.0
@@ -149,9 +161,7 @@ impl Cyclic {
     /// One step of undrained cyclic shear; true when the test ends.
     fn one_step(&self, st: &mut CyclicState, rig: &mut Rig) -> Result<bool, RunError> {
         let p0 = rig.d.p0;
-        let s = measure::wall_stresses(&rig.sim).unwrap_or([0.0; 4]);
-        let (sx, sy) = (0.5 * (s[0] + s[1]), 0.5 * (s[2] + s[3]));
-        let (p, tau) = (0.5 * (sx + sy), 0.5 * (sy - sx));
+        let (p, tau) = rig.shear_stress(self.shear);
         // Reverse at the peak; a CSR change takes effect here.
         if st.direction * tau >= rig.d.loading.csr * p0 {
             st.direction = -st.direction;
@@ -188,16 +198,10 @@ impl Cyclic {
         let frac = ((tau_cyc - st.direction * tau) / tau_cyc).clamp(self.min_speed, 1.0);
         let gdot = frac * gdot_max;
         st.inertial_max = st.inertial_max.max(gdot * st.d50 * root);
-        let dt = rig.sim.dt();
-        let (direction, area0) = (st.direction, st.area0);
-        if let Some(w) = rig.sim.walls_mut() {
-            shear_at_constant_area(w, gdot, direction, area0, dt);
-        }
+        rig.shear_undrained(self.shear, gdot, st.direction, st.area0);
         rig.run_steps(Self::NAME, 1)?;
-        let s = measure::wall_stresses(&rig.sim).unwrap_or([0.0; 4]);
-        let p = 0.25 * s.iter().sum::<Real>();
-        let (ex, ey, _) = rig.stage_strains();
-        let gamma = ey - ex;
+        let p = rig.mean_stress();
+        let gamma = rig.shear_strain(self.shear, st.shear0);
         if (p0 - p) / p0 >= self.ru_limit {
             self.end(st, rig, Criterion::PorePressure);
             return Ok(true);

@@ -7,7 +7,6 @@ use super::{check, check_steps, check_ubf, Stage};
 use crate::error::InputError;
 use crate::math::Real;
 use crate::measure;
-use crate::model::WallDrive;
 use crate::protocol::rig::Rig;
 use crate::protocol::run::RunError;
 use serde::{Deserialize, Serialize};
@@ -72,9 +71,7 @@ impl Stage for Relax {
 
     fn enter(&self, st: &mut RelaxState, rig: &mut Rig) -> Result<(), RunError> {
         st.t0 = rig.total_time();
-        if let Some(w) = rig.sim.walls_mut() {
-            w.drive = [WallDrive::Fixed; 4];
-        }
+        rig.hold_boundary();
         Ok(())
     }
 

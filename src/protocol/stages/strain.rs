@@ -4,7 +4,6 @@
 //! `volumetric_strain`.
 
 use super::{check, Stage};
-use crate::control::strain_rates;
 use crate::error::InputError;
 use crate::math::Real;
 use crate::protocol::rig::Rig;
@@ -89,9 +88,7 @@ impl Stage for Strain {
     }
 
     fn enter(&self, _st: &mut (), rig: &mut Rig) -> Result<(), RunError> {
-        if let Some(w) = rig.sim.walls_mut() {
-            strain_rates(w, self.rate_x, self.rate_y);
-        }
+        rig.set_strain_rates(self.rate_x, self.rate_y);
         Ok(())
     }
 

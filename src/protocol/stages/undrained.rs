@@ -7,10 +7,9 @@
 //! state's strength beside its CSR–N curve.
 
 use super::{check, Stage};
-use crate::control::constant_volume::shear_at_constant_area;
+use crate::control::cell::ShearMode;
 use crate::error::InputError;
 use crate::math::Real;
-use crate::measure;
 use crate::protocol::rig::Rig;
 use crate::protocol::run::RunError;
 use serde::{Deserialize, Serialize};
@@ -46,6 +45,9 @@ pub struct Undrained {
     pub strain: Real,
     /// Largest inertial number `γ̇·d50·sqrt(ρ/p')`, (0, 0.1]. Default 1e-3.
     pub inertial: Real,
+    /// `"pure"` (walls or a cell) or `"simple"` shear (a periodic cell
+    /// only; then `q` is `τ_xy` and `γ` the cell's shear). Default pure.
+    pub shear: ShearMode,
 }
 
 impl Default for Undrained {
@@ -54,6 +56,7 @@ impl Default for Undrained {
             direction: Direction::Compression,
             strain: 0.15,
             inertial: 1e-3,
+            shear: ShearMode::Pure,
         }
     }
 }
@@ -93,6 +96,9 @@ pub struct UndrainedState {
     pub d50: Real,
     /// The path's extremes so far.
     pub result: UndrainedResult,
+    /// The cell's simple shear when shearing began.
+    #[serde(default)]
+    pub shear0: Real,
 }
 
 impl Undrained {
@@ -125,7 +131,9 @@ impl Stage for Undrained {
     }
 
     fn enter(&self, st: &mut UndrainedState, rig: &mut Rig) -> Result<(), RunError> {
+        rig.check_shear_mode(Self::NAME, self.shear)?;
         (st.area0, st.d50) = rig.undrained_start(Self::NAME)?;
+        st.shear0 = rig.cell_shear();
         let p0 = rig.d.p0;
         let start = PathPoint {
             p: p0,
@@ -152,21 +160,15 @@ impl Stage for Undrained {
         let p0 = rig.d.p0;
         let rho = rig.sim.params().density;
         for _ in 0..n {
-            let s = measure::wall_stresses(&rig.sim).unwrap_or([0.0; 4]);
-            let p = 0.25 * s.iter().sum::<Real>();
+            let p = rig.mean_stress();
             let gdot = self.inertial / (st.d50 * (rho / p.max(0.05 * p0)).sqrt());
-            let dt = rig.sim.dt();
-            if let Some(w) = rig.sim.walls_mut() {
-                shear_at_constant_area(w, gdot, self.sign(), st.area0, dt);
-            }
+            rig.shear_undrained(self.shear, gdot, self.sign(), st.area0);
             rig.run_steps(Self::NAME, 1)?;
-            let s = measure::wall_stresses(&rig.sim).unwrap_or([0.0; 4]);
-            let (sx, sy) = (0.5 * (s[0] + s[1]), 0.5 * (s[2] + s[3]));
-            let (ex, ey, _) = rig.stage_strains();
+            let (p, q) = rig.shear_stress(self.shear);
             let now = PathPoint {
-                p: 0.5 * (sx + sy),
-                q: 0.5 * (sy - sx),
-                gamma: ey - ex,
+                p,
+                q,
+                gamma: rig.shear_strain(self.shear, st.shear0),
             };
             let r = &mut st.result;
             if now.q.abs() > r.peak.q.abs() {
