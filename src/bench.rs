@@ -3,11 +3,14 @@
 //! `μ = 0.25`, mass-weighted normal damping `γ_n = 333,942 s⁻¹`,
 //! frictionless walls with the same `k_n`, `dt = 1.8249e-7 s`, Verlet skin
 //! 4e-5 m — the scene the LAMMPS and YADE figures there were measured on.
+//! With [`Boundary::Periodic`] the same grains fill a periodic cell of the
+//! packing's box instead (no walls, no gravity), to compare the two.
 
 use crate::error::{InputError, SimError};
 use crate::io::Packing;
 use crate::math::{Real, Vec2};
 use crate::params::{NormalDamping, Params, TimeStep};
+use crate::protocol::recipe::{bounded, Boundary};
 use crate::scene::Scene;
 use crate::sim::Simulation;
 use serde::Serialize;
@@ -54,6 +57,8 @@ pub struct BenchReport {
     pub candidate_pairs: usize,
     /// Nanoseconds per disk-step spent in each stage of the step.
     pub stage_ns_per_particle_step: StageNs,
+    /// Walls or a periodic cell.
+    pub boundary: Boundary,
 }
 
 /// Per-stage time of the benchmark (ns per disk per step).
@@ -71,8 +76,9 @@ pub struct StageNs {
     pub measure: f64,
 }
 
-/// The benchmark scene on a packing file.
-pub fn scene(packing: &Path, threads: usize) -> Result<Scene, InputError> {
+/// The benchmark scene on a packing file: between its box's walls under
+/// gravity, or in a periodic cell of the box without gravity.
+pub fn scene(packing: &Path, threads: usize, boundary: Boundary) -> Result<Scene, InputError> {
     let p = Packing::read(packing, true)?;
     let grains = p.grains();
     let mean_d = 2.0 * p.disks.iter().map(|d| d.1).sum::<Real>() / p.disks.len() as Real;
@@ -83,18 +89,24 @@ pub fn scene(packing: &Path, threads: usize) -> Result<Scene, InputError> {
         k_wall: 1e8,
         damping: NormalDamping::GammaN(BENCH_GAMMA_N),
         local_damping: 0.0,
-        gravity: Vec2::new(0.0, -9.81),
+        gravity: match boundary {
+            Boundary::Walls => Vec2::new(0.0, -9.81),
+            Boundary::Periodic => Vec2::zeros(),
+        },
         dt: TimeStep::Fixed(BENCH_DT),
         skin_factor: BENCH_SKIN / mean_d,
         threads,
         ..Params::default()
     };
-    Ok(Scene {
-        params,
-        grains,
-        walls: p.walls(),
-        cell: None,
-    })
+    Ok(bounded(
+        Scene {
+            params,
+            grains,
+            walls: p.walls(),
+            cell: None,
+        },
+        boundary,
+    ))
 }
 
 /// Builds the scene, runs `warmup` untimed steps, then times `steps`.
@@ -103,8 +115,9 @@ pub fn run(
     steps: u64,
     warmup: u64,
     threads: usize,
+    boundary: Boundary,
 ) -> Result<BenchReport, BenchError> {
-    let mut sim = Simulation::new(scene(packing, threads)?)?;
+    let mut sim = Simulation::new(scene(packing, threads, boundary)?)?;
     sim.run(warmup)?;
     let rebuilds0 = sim.rebuilds();
     let timers0 = sim.timers();
@@ -137,6 +150,7 @@ pub fn run(
             integrate: stage(t1.integrate, timers0.integrate),
             measure: stage(t1.measure, timers0.measure),
         },
+        boundary,
     })
 }
 

@@ -62,6 +62,10 @@ pub enum Command {
         /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
+        /// The same grains in a periodic cell of the packing's box (no
+        /// walls, no gravity) instead of between its walls.
+        #[arg(long)]
+        periodic: bool,
     },
     /// Run a preset headless: prepare and consolidate the sample, write the
     /// history, summary, final state and figures into `--out`.

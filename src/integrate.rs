@@ -31,7 +31,10 @@ pub struct StepConsts {
     pub alpha: Real,
     /// In a periodic cell, its velocity gradient `L`: each grain's centre
     /// also moves with the mean field, `x ← x + dt·L·x`, and so does each
-    /// disk's build position (then `p − p0` is the non-affine motion).
+    /// disk's build position (then `p − p0` is the non-affine motion). A
+    /// grain's state keeps the fluctuation `v − L·x`; its disks carry the
+    /// whole velocity, `L·x` of the grain's centre included, which is what
+    /// a rigid clump moving with the mean field has.
     pub affine: Option<Mat2>,
 }
 
@@ -109,6 +112,7 @@ pub fn integrate_grains(
             kd.v = s.vel;
             kd.w = s.omega;
             if let Some(l) = k.affine {
+                kd.v += l * s.pos;
                 kd.p0 += k.dt * (l * kd.p0);
             }
             worst = larger(worst, (kd.p - kd.p0).norm_squared());
@@ -120,6 +124,7 @@ pub fn integrate_grains(
                 let kd = &mut kin[d - d_base];
                 place(kd, s, offset[d]);
                 if let Some(l) = k.affine {
+                    kd.v += l * s.pos;
                     kd.p0 += k.dt * (l * kd.p0);
                 }
                 worst = larger(worst, (kd.p - kd.p0).norm_squared());

@@ -33,7 +33,8 @@ fn main() -> ExitCode {
             warmup,
             threads,
             json,
-        } => commands::bench::bench(&packing, steps, warmup, threads as usize, json),
+            periodic,
+        } => commands::bench::bench(&packing, steps, warmup, threads as usize, json, periodic),
         cli::Command::Sweep(a) => commands::sweep::sweep(a),
         cli::Command::Shapes { library, action } => {
             commands::shapes::shapes(library.as_deref(), action)

@@ -34,15 +34,17 @@ fn scenes_build_only_what_they_need() {
     assert!(sim.walls().is_none());
 
     // Built-in presets: pluviation has gravity; compaction and a packing
-    // (the teaching preset's, already pluviated) not; all have walls,
-    // servo and history.
+    // (the teaching preset's, already pluviated) not; all have walls (but
+    // the periodic one, which has a cell and no walls), servo and history.
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for (name, _) in BUILTIN {
         let (p, dir) = Preset::open(Path::new(name)).unwrap();
         let run = p.build(&root.join("shape_library"), &dir).unwrap();
         let s = Subsystems::of_run(&run);
         assert_eq!(s.gravity, name.contains("pluviation"), "{name}");
-        assert!(s.walls && s.servo && s.history, "{name}: {s:?}");
+        assert_eq!(s.walls, !name.contains("periodic"), "{name}: {s:?}");
+        assert_eq!(s.cell, name.contains("periodic"), "{name}");
+        assert!(s.servo && s.history, "{name}: {s:?}");
     }
 
     // A headless run to the end copies no force chains.

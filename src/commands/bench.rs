@@ -11,8 +11,14 @@ pub fn bench(
     warmup: u64,
     threads: usize,
     json: bool,
+    periodic: bool,
 ) -> Result<(), Fail> {
-    let r = bench::run(packing, steps, warmup, threads).map_err(|e| match e {
+    let boundary = if periodic {
+        grainlab::protocol::recipe::Boundary::Periodic
+    } else {
+        grainlab::protocol::recipe::Boundary::Walls
+    };
+    let r = bench::run(packing, steps, warmup, threads, boundary).map_err(|e| match e {
         bench::BenchError::Input(e) => Fail::Input(e.to_string()),
         bench::BenchError::Sim(e) => Fail::Run(e.to_string()),
     })?;
@@ -20,11 +26,12 @@ pub fn bench(
         println!("{}", serde_json::to_string(&r).expect("report serialises"));
     } else {
         println!(
-            "{} disks in {} grains; threads: {}, parallel blocks: {}; {} steps in {:.3} s\n\
+            "{} disks in {} grains{}; threads: {}, parallel blocks: {}; {} steps in {:.3} s\n\
              {:.1} ns per particle-step, {:.1} ns per grain-step\n\
              {} contacts, {:.3e} contacts per second, {} neighbour rebuilds, {:.0} heap bytes per disk",
             r.disks,
             r.grains,
+            if periodic { " in a periodic cell" } else { "" },
             r.threads,
             r.parallel_blocks,
             r.steps,

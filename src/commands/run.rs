@@ -174,7 +174,7 @@ fn drive(
 /// where everything is.
 fn ending(run: &Run, preset: &grainlab::io::preset::Preset, wall: f64, out: &Path) -> String {
     let sim = run.sim();
-    let p = grainlab::measure::wall_stresses(sim).map_or(0.0, |s| s.iter().sum::<f64>() / 4.0);
+    let p = grainlab::measure::mean_stress(sim).unwrap_or(0.0);
     let result = match (run.result(), run.liquefaction()) {
         (Some(r), Some(l)) => format!("; {r} at CSR {:.3}", l.csr),
         (Some(r), None) => format!("; {r}"),

@@ -93,8 +93,8 @@ pub struct WallCandidate {
 }
 
 /// What the contact law needs of a periodic cell: the cell matrix (for
-/// the images) and the velocity gradient (the mean-field velocity of one
-/// disk relative to the other is `L·branch`).
+/// the images) and the velocity gradient the disks' velocities were last
+/// set with (an image of the cell `n` moves at `L·H·n` relative to it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CellFrame {
     /// Cell matrix `H` (m).
@@ -418,8 +418,8 @@ const NO_CELL: CellFrame = CellFrame {
 };
 
 /// One block of pairs; `PERIODIC` meets each pair through its image
-/// (`images`, parallel to the block's pairs) and adds the mean-field
-/// velocity `L·branch` to the second disk's.
+/// (`images`, parallel to the block's pairs) and adds the image's
+/// velocity `L·H·n` to the second disk's.
 fn eval_block<const PERIODIC: bool>(
     block: Block,
     images: &[[i8; 2]],
@@ -455,7 +455,7 @@ fn eval_block<const PERIODIC: bool>(
             let n = Vec2::new(gap.nx[slot], gap.ny[slot]);
             *f = if PERIODIC {
                 let mut b = *b;
-                b.v += frame.l * Vec2::new(gap.dx[slot], gap.dy[slot]);
+                b.v += frame.l * image(&frame.h, images[c * BATCH + slot]);
                 law::disk_disk(p, a, &b, n, gap.overlap[slot], law)
             } else {
                 law::disk_disk(p, a, b, n, gap.overlap[slot], law)

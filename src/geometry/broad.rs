@@ -336,4 +336,68 @@ mod tests {
         let got: Vec<(u32, u32)> = got.iter().map(|p| (p.i, p.j)).collect();
         assert_eq!(got, want);
     }
+
+    #[test]
+    fn periodic_grid_finds_exactly_the_brute_force_pairs_through_images() {
+        // A scatter in a sheared cell, some disks outside it, and a cell
+        // only a few grid cells wide: every pair through every image.
+        let mut cell = Cell::rectangle(1.0, 0.8).unwrap();
+        cell.h[(0, 1)] = 0.3;
+        let mut kin = Vec::new();
+        let mut s: u64 = 11;
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as Real / (1u64 << 53) as Real
+        };
+        for _ in 0..300 {
+            let (u, v) = (1.2 * next() - 0.1, 1.2 * next() - 0.1);
+            let r = [0.01, 0.02, 0.04][(next() * 3.0) as usize];
+            kin.push(DiskKin {
+                p: cell.h * Vec2::new(u, v),
+                r,
+                ..Default::default()
+            });
+        }
+        let grain: Vec<u32> = (0..300).map(|d| d / 3).collect();
+        let skin = 0.01;
+        let mut bp = BroadPhase::default();
+        let (mut got, mut images) = (Vec::new(), Vec::new());
+        bp.find_periodic_pairs(
+            &kin,
+            &grain,
+            skin,
+            &cell,
+            |_, _| 0.0,
+            |_, _| 1.0,
+            &mut got,
+            &mut images,
+        )
+        .unwrap();
+        let mut want = Vec::new();
+        for i in 0..300 {
+            for j in i + 1..300 {
+                if grain[i] == grain[j] {
+                    continue;
+                }
+                for nx in -3..=3i8 {
+                    for ny in -3..=3i8 {
+                        let b = kin[j].p + cell.image([nx, ny]) - kin[i].p;
+                        let reach = kin[i].r + kin[j].r + skin;
+                        if b.norm_squared() < reach * reach {
+                            want.push((i as u32, j as u32, [nx, ny]));
+                        }
+                    }
+                }
+            }
+        }
+        let got: Vec<_> = got
+            .iter()
+            .zip(&images)
+            .map(|(p, n)| (p.i, p.j, *n))
+            .collect();
+        assert!(got.iter().any(|g| g.2 != [0, 0]), "pairs across the sides");
+        assert_eq!(got, want);
+    }
 }

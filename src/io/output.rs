@@ -70,9 +70,16 @@ pub fn packing_csv(sim: &Simulation) -> (String, Option<String>) {
     for (k, d) in sim.disks().kin.iter().enumerate() {
         let _ = writeln!(s, "{},{},{},{}", d.p.x, d.p.y, d.r, sim.disks().grain[k]);
     }
+    // A periodic cell's box is its rectangle (a sheared cell has none).
+    let cell_box = sim
+        .cell()
+        .filter(|c| c.h[(0, 1)] == 0.0 && c.h[(1, 0)] == 0.0)
+        .map(|c| [0.0, c.h[(0, 0)], 0.0, c.h[(1, 1)]]);
     let bx = sim
         .walls()
-        .map(|w| format!("{} {} {} {}\n", w.pos[0], w.pos[1], w.pos[2], w.pos[3]));
+        .map(|w| w.pos)
+        .or(cell_box)
+        .map(|b| format!("{} {} {} {}\n", b[0], b[1], b[2], b[3]));
     (s, bx)
 }
 
@@ -125,7 +132,7 @@ pub fn summary(
 ) -> serde_json::Value {
     let sim = run.sim();
     let stresses = crate::measure::wall_stresses(sim).unwrap_or([0.0; 4]);
-    serde_json::json!({
+    let mut summary = serde_json::json!({
         "grainlab_version": env!("CARGO_PKG_VERSION"),
         "preset": preset_path,
         "name": preset_name,
@@ -146,5 +153,17 @@ pub fn summary(
         "liquefaction": run.liquefaction(),
         "undrained": run.undrained(),
         "events": run.events().iter().filter(|e| e.in_summary()).map(|e| e.to_string()).collect::<Vec<_>>(),
-    })
+    });
+    if let Some(c) = sim.cell() {
+        let s = c.stress;
+        summary["boundary"] = "periodic".into();
+        summary["cell"] = serde_json::json!({
+            "h": [[c.h[(0, 0)], c.h[(0, 1)]], [c.h[(1, 0)], c.h[(1, 1)]]],
+            "sigma_x": s[(0, 0)],
+            "sigma_y": s[(1, 1)],
+            "tau_xy": 0.5 * (s[(0, 1)] + s[(1, 0)]),
+            "shear": c.shear(),
+        });
+    }
+    summary
 }

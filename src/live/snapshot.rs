@@ -180,6 +180,8 @@ pub struct Snapshot {
     pub poses: Vec<Pose>,
     /// Wall positions `[left, right, bottom, top]` (m).
     pub walls: Option<[Real; 4]>,
+    /// The periodic cell's matrix (columns: the cell vectors, m).
+    pub cell: Option<crate::math::Mat2>,
     /// The strongest contacts, only while force chains are on.
     pub chains: Option<Vec<Chain>>,
     /// History rows since the previous snapshot.
@@ -247,7 +249,8 @@ pub fn chains(sim: &Simulation, limit: usize) -> Vec<Chain> {
                 Chain {
                     a: states[c.grain_a as usize].pos,
                     point: c.point,
-                    b: states[c.grain_b as usize].pos,
+                    // Across a periodic cell's side: the image b is met in.
+                    b: states[c.grain_b as usize].pos + c.image,
                     strength: 0.0,
                 },
             )

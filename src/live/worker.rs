@@ -565,6 +565,7 @@ impl Worker {
             }
             snap.poses = snapshot::poses(sim);
             snap.walls = sim.walls().map(|w| w.pos);
+            snap.cell = sim.cell().map(|c| c.h);
             if chains {
                 snap.chains = Some(snapshot::chains(sim, CHAIN_LIMIT));
                 self.stats.chain_copies += 1;

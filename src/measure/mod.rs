@@ -112,6 +112,15 @@ pub fn extent(sim: &Simulation) -> Option<(Real, Real)> {
     }
 }
 
+/// Mean stress `p'` on the boundary (Pa): the mean of the four walls, or
+/// of the periodic cell's normal stresses.
+pub fn mean_stress(sim: &Simulation) -> Option<Real> {
+    if let Some(s) = wall_stresses(sim) {
+        return Some(0.25 * s.iter().sum::<Real>());
+    }
+    boundary_stresses(sim).map(|(sx, sy, _)| 0.5 * (sx + sy))
+}
+
 /// The stresses that load the sample `(σ_x, σ_y, τ_xy)` (Pa, compression
 /// positive): the mean stresses of opposite walls (and no shear), or the
 /// periodic cell's stress (its shear part symmetrised).

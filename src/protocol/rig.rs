@@ -276,10 +276,7 @@ impl Rig {
     /// Mean stress `p'` now (Pa): the mean of the four walls, or of the
     /// cell's normal stresses.
     pub fn mean_stress(&self) -> Real {
-        if let Some(s) = measure::wall_stresses(&self.sim) {
-            return 0.25 * s.iter().sum::<Real>();
-        }
-        measure::boundary_stresses(&self.sim).map_or(0.0, |(sx, sy, _)| 0.5 * (sx + sy))
+        measure::mean_stress(&self.sim).unwrap_or(0.0)
     }
 
     /// `(p', τ)` now for shear in `mode` (Pa): `τ = (σ_y − σ_x)/2` in pure

@@ -5,7 +5,7 @@
 //! (only its final `sample.svg` draws them).
 
 use super::{Run, StageSpec};
-use crate::model::WallDrive;
+use crate::model::{AxisDrive, WallDrive};
 use crate::sim::Simulation;
 
 /// The subsystems a scene or run builds.
@@ -15,7 +15,9 @@ pub struct Subsystems {
     pub gravity: bool,
     /// The box has walls.
     pub walls: bool,
-    /// Some wall is servo-controlled at some point.
+    /// A periodic cell instead.
+    pub cell: bool,
+    /// Some wall (or the cell) is servo-controlled at some point.
     pub servo: bool,
     /// History rows are recorded.
     pub history: bool,
@@ -28,7 +30,13 @@ impl Subsystems {
         Subsystems {
             gravity: sim.params().gravity.norm() > 0.0,
             walls: walls.is_some(),
-            servo: walls.is_some_and(|w| w.drive.iter().any(|d| matches!(d, WallDrive::Servo(_)))),
+            cell: sim.cell().is_some(),
+            servo: walls.is_some_and(|w| w.drive.iter().any(|d| matches!(d, WallDrive::Servo(_))))
+                || sim.cell().is_some_and(|c| {
+                    [c.drive.x, c.drive.y]
+                        .iter()
+                        .any(|d| matches!(d, AxisDrive::Servo(_)))
+                }),
             ..Subsystems::default()
         }
     }
@@ -53,6 +61,7 @@ impl Subsystems {
         let all = [
             (self.gravity, "gravity"),
             (self.walls, "walls"),
+            (self.cell, "periodic cell"),
             (self.servo, "servo"),
             (self.history, "history"),
         ];

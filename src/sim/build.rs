@@ -212,6 +212,7 @@ impl Simulation {
         sim.contacts.loads.resize(n_disks, Default::default());
         if sim.cell.is_some() {
             sim.set_cell_limits();
+            sim.add_mean_field();
         }
         sim.rebuild()
             .map_err(|e| InputError::Scene(e.to_string()))?;
@@ -275,6 +276,7 @@ impl Simulation {
         sim.contacts.set_walls(&mut sim.fresh_walls, n);
         if sim.cell.is_some() {
             sim.set_cell_limits();
+            sim.add_mean_field();
         }
         sim.contacts.forces = c.forces;
         sim.contacts.wall_forces = c.wall_forces;

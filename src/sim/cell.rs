@@ -77,12 +77,19 @@ impl Simulation {
                 self.grains.disk_start[g] as usize,
                 self.grains.disk_start[g + 1] as usize,
             );
-            if d1 - d0 == 1 {
-                self.disks.kin[d0].p = s.pos;
-            } else {
-                for d in d0..d1 {
-                    place(&mut self.disks.kin[d], &s, self.disks.offset[d]);
+            let l = cell.l;
+            for d in d0..d1 {
+                let kd = &mut self.disks.kin[d];
+                if d1 - d0 == 1 {
+                    kd.p = s.pos;
+                } else {
+                    place(kd, &s, self.disks.offset[d]);
                 }
+                // The mean-field velocity at the new place.
+                if d1 - d0 == 1 {
+                    kd.v = s.vel;
+                }
+                kd.v += l * s.pos;
             }
         }
         Ok(())
@@ -125,14 +132,25 @@ impl Simulation {
         cell.contacts = contacts;
     }
 
-    /// The cell's part of `apply_controllers`: the work of this step,
-    /// the deformation by this step's `L`, then the next step's `L`.
+    /// The cell's part of `apply_controllers`: the work of this step and
+    /// the deformation by this step's `L`.
     pub(super) fn drive_cell(&mut self) -> Result<(), SimError> {
         let (dt, t) = (self.dt, self.params.thickness);
         let cell = self.cell.as_mut().expect("a periodic scene");
         self.guard.work += cell.work(t, dt);
         cell.deform(dt);
-        cell.set_rate(dt);
         self.check_cell_width()
+    }
+
+    /// Adds the mean-field velocity `L·x` of each grain's centre to its
+    /// disks' (after they were placed from the grains' states).
+    pub(super) fn add_mean_field(&mut self) {
+        let Some(cell) = &self.cell else {
+            return;
+        };
+        let l = cell.l;
+        for (d, kd) in self.disks.kin.iter_mut().enumerate() {
+            kd.v += l * self.grains.state[self.disks.grain[d] as usize].pos;
+        }
     }
 }

@@ -9,9 +9,9 @@
 //!    blocks, add the wall contacts, take a leapfrog step of each grain and
 //!    place its disks (parallel over the same blocks);
 //! 4. `apply_controllers` — sum the wall forces, set wall speeds from their
-//!    drives, move the walls (or, in a periodic cell, deform the cell and
-//!    set its next velocity gradient from the stress measured between
-//!    stages 2 and 3); refresh the automatic time step when due;
+//!    drives, move the walls (or deform the periodic cell by the velocity
+//!    gradient set, between stages 2 and 3, from the stress of this step's
+//!    contacts); refresh the automatic time step when due;
 //! 5. `measure` — the periodic energy-balance check for instability.
 //!
 //! Stages 2 and 3 are the only parallel ones; they run on a [`Team`] whose
@@ -107,6 +107,11 @@ impl Simulation {
         let deep = self.compute_contacts();
         if self.cell.is_some() {
             self.measure_cell();
+            // This step's velocity gradient, from this step's stress.
+            let dt = self.dt;
+            if let Some(cell) = &mut self.cell {
+                cell.set_rate(dt);
+            }
         }
         let t2 = Instant::now();
         self.integrate(deep)?;

@@ -22,6 +22,8 @@ pub struct App {
     pub poses: Vec<Pose>,
     /// Walls `[left, right, bottom, top]` (m).
     pub walls: Option<[Real; 4]>,
+    /// The periodic cell's matrix, when the sample is in one.
+    pub cell: Option<crate::math::Mat2>,
     /// Strongest contacts, when shown.
     pub chains: Option<Vec<Chain>>,
     /// Stress path `(p', q)` so far (Pa), with `(R_u, gamma)`.
@@ -73,6 +75,7 @@ impl App {
             self.poses = s.poses;
         }
         self.walls = s.walls.or(self.walls);
+        self.cell = s.cell.or(self.cell);
         self.chains = s.chains;
         for r in &s.rows {
             if r.stage == "cyclic" && self.cyclic_from.is_none() {

@@ -1,13 +1,14 @@
 //! The sample panel: a braille canvas of the grain outlines (member disks,
-//! arcs inside a sibling disk left out), the walls, and the force chains
-//! over them in three classes by magnitude, the strongest drawn thicker.
-//! Zoom and pan act on the box.
+//! arcs inside a sibling disk left out), the walls — or the periodic cell,
+//! with each grain that crosses a side drawn in pieces, wrapped round to
+//! the opposite side — and the force chains over them in three classes by
+//! magnitude, the strongest drawn thicker. Zoom and pan act on the box.
 
 use super::app::App;
 use super::theme::Theme;
 use crate::live::snapshot::Pose;
 use crate::live::Shapes;
-use crate::math::{Real, Vec2};
+use crate::math::{Mat2, Real, Vec2};
 use ratatui::layout::Rect;
 use ratatui::style::Color;
 use ratatui::symbols::Marker;
@@ -64,6 +65,7 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
                         color: theme.grain(),
                         // Without colour, dotted outlines keep chains legible.
                         dotted: !app.color && app.chains.is_some(),
+                        cell: app.cell.and_then(|h| Some((h, h.try_inverse()?))),
                     });
                 }
             }
@@ -80,6 +82,21 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
                         y1,
                         x2,
                         y2,
+                        color: c,
+                    });
+                }
+            }
+            if let Some(h) = app.cell {
+                let c = theme.wall();
+                let (a1, a2) = (h.column(0).into_owned(), h.column(1).into_owned());
+                let corners = [Vec2::zeros(), a1, a1 + a2, a2];
+                for k in 0..4 {
+                    let (p, q) = (corners[k], corners[(k + 1) % 4]);
+                    ctx.draw(&Line {
+                        x1: p.x,
+                        y1: p.y,
+                        x2: q.x,
+                        y2: q.y,
                         color: c,
                     });
                 }
@@ -109,10 +126,18 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     f.render_widget(canvas, inner);
 }
 
-/// The box to show: the walls, or the grains' extent without walls.
+/// The box to show: the walls, the periodic cell's bounding box, or the
+/// grains' extent without either.
 fn box_bounds(app: &App) -> Option<[Real; 4]> {
     if let Some(w) = app.walls {
         return Some(w);
+    }
+    if let Some(h) = app.cell {
+        let xs = [0.0, h[(0, 0)], h[(0, 1)], h[(0, 0)] + h[(0, 1)]];
+        let ys = [0.0, h[(1, 0)], h[(1, 1)], h[(1, 0)] + h[(1, 1)]];
+        let lo = |v: [Real; 4]| v.iter().cloned().fold(Real::INFINITY, Real::min);
+        let hi = |v: [Real; 4]| v.iter().cloned().fold(Real::NEG_INFINITY, Real::max);
+        return Some([lo(xs), hi(xs), lo(ys), hi(ys)]);
     }
     let shapes = app.shapes.as_deref()?;
     let mut b = [Real::MAX, Real::MIN, Real::MAX, Real::MIN];
@@ -158,7 +183,24 @@ struct Outlines<'a> {
     dot: Real,
     color: Color,
     dotted: bool,
+    /// A periodic cell's matrix and its inverse: each grain is drawn at
+    /// its nine nearest images, only inside the cell.
+    cell: Option<(Mat2, Mat2)>,
 }
+
+/// The lattice shifts a grain is drawn at: itself only without a cell,
+/// its nearest images in one.
+const IMAGES: [(Real, Real); 9] = [
+    (0.0, 0.0),
+    (-1.0, -1.0),
+    (0.0, -1.0),
+    (1.0, -1.0),
+    (-1.0, 0.0),
+    (1.0, 0.0),
+    (-1.0, 1.0),
+    (0.0, 1.0),
+    (1.0, 1.0),
+];
 
 impl Shape for Outlines<'_> {
     fn draw(&self, painter: &mut Painter) {
@@ -166,12 +208,33 @@ impl Shape for Outlines<'_> {
         let (xb, yb) = (*xb, *yb);
         let sh = self.shapes;
         let mut centres: Vec<(Vec2, Real)> = Vec::with_capacity(32);
-        for (g, pose) in self.poses.iter().enumerate() {
+        let images = if self.cell.is_some() {
+            &IMAGES[..]
+        } else {
+            &IMAGES[..1]
+        };
+        let inside_cell = |p: Vec2| match self.cell {
+            Some((_, inv)) => {
+                let s = inv * p;
+                (0.0..1.0).contains(&s.x) && (0.0..1.0).contains(&s.y)
+            }
+            None => true,
+        };
+        for ((g, pose), &(i, j)) in self
+            .poses
+            .iter()
+            .enumerate()
+            .flat_map(|gp| images.iter().map(move |ij| (gp, ij)))
+        {
+            let shift = self
+                .cell
+                .map_or(Vec2::zeros(), |(h, _)| h * Vec2::new(i, j));
             let range = sh.start[g] as usize..sh.start[g + 1] as usize;
             centres.clear();
             centres.extend(range.map(|k| {
                 let o = sh.offset[k];
                 let c = pose.pos
+                    + shift
                     + Vec2::new(
                         pose.cos * o.x - pose.sin * o.y,
                         pose.sin * o.x + pose.cos * o.y,
@@ -191,7 +254,7 @@ impl Shape for Outlines<'_> {
                         .iter()
                         .enumerate()
                         .any(|(j, &(cj, rj))| j != k && (p - cj).norm_squared() < rj * rj * 0.98);
-                    if inside {
+                    if inside || !inside_cell(p) {
                         continue;
                     }
                     if let Some((x, y)) = painter.get_point(p.x, p.y) {

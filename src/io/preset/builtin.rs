@@ -47,6 +47,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../../presets/daytona_beach_cyclic.toml"),
     ),
     (
+        "ottawa_rounded_periodic",
+        include_str!("../../../presets/ottawa_rounded_periodic.toml"),
+    ),
+    (
         "teaching_consolidation",
         include_str!("../../../presets/teaching_consolidation.toml"),
     ),
