@@ -5,18 +5,19 @@
 # area strain from both, at the same steps (the time step is the same fixed
 # one), and the largest relative difference.
 # With `periodic` first: presets/lammps_deck_periodic.toml, the same packing
-# in a periodic cell compressed by the cell (LAMMPS: fix deform, remap x).
+# in a periodic cell compressed by the cell to 6 % (LAMMPS: fix deform,
+# remap x).
 # Needs Debian's `lammps` (apt-get install lammps) and python3.
 # usage: benches/lammps_deck.sh [periodic] [OUTDIR]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-mode=walls; preset=lammps_deck
-if [ "${1:-}" = periodic ]; then mode=periodic; preset=lammps_deck_periodic; shift; fi
+mode=walls; preset=lammps_deck; ev=0.03
+if [ "${1:-}" = periodic ]; then mode=periodic; preset=lammps_deck_periodic; ev=0.06; shift; fi
 out=${1:-$here/target/$preset}
 command -v lmp >/dev/null || { echo "needs LAMMPS: apt-get install lammps" >&2; exit 1; }
 mkdir -p "$out"
 (cd "$here" && cargo build --release --quiet)
-python3 "$here/benches/lammps_deck.py" "$here/presets/packings/settled_2000.csv" "$out/deck" 1.0 0.03 "$mode"
+python3 "$here/benches/lammps_deck.py" "$here/presets/packings/settled_2000.csv" "$out/deck" 1.0 "$ev" "$mode"
 t0=$(date +%s.%N)
 lmp -in "$out/deck.in" -log "$out/lammps.log" -screen none
 t1=$(date +%s.%N)
@@ -47,7 +48,7 @@ for s in common:
     d = (pg - pl) / pl if pl else float("nan")
     if pl > 1e3:
         worst = max(worst, abs(d))
-    if s % 10000 == 0 or s == common[-1]:
+    if s % (10000 if mode == "walls" else 5000) == 0 or s == common[-1]:
         print(f"{s:>7} {el:>13.5f} {eg:>15.5f} {pl / 1e3:>15.3f} {pg / 1e3:>17.3f} {100 * d:>8.2f}% {pw / 1e3:>15.3f}")
     rows += 1
 print(f"{rows} common steps; largest |p difference| where p > 1 kPa: {100 * worst:.2f} %")

@@ -3,7 +3,7 @@
 //! leapfrog (central-difference) step; then every disk is placed from its
 //! grain. Only this module knows that grains are clumps.
 
-use crate::contact::DiskLoad;
+use crate::contact::{DiskLoad, STRESS_CHUNK};
 use crate::math::{cross, rotate, sign0, spin_velocity, Mat2, Real, Vec2};
 use crate::model::{DiskKin, GrainState};
 
@@ -33,8 +33,9 @@ pub struct StepConsts {
     /// also moves with the mean field, `x ← x + dt·L·x`, and so does each
     /// disk's build position (then `p − p0` is the non-affine motion). A
     /// grain's state keeps the fluctuation `v − L·x`; its disks carry the
-    /// whole velocity, `L·x` of the grain's centre included, which is what
-    /// a rigid clump moving with the mean field has.
+    /// whole velocity, the mean field `L·x` of the grain's centre included,
+    /// which is what a rigid clump moving with it has. Each clump's arm moment `Σ arm ⊗ F` (the part of its stress
+    /// the disk-centre branches miss) is summed per chunk of grains.
     pub affine: Option<Mat2>,
 }
 
@@ -75,7 +76,9 @@ fn damped(f: Real, v: Real, alpha: Real) -> Real {
 /// loads, then places their disks (`kin` and `loads` start at global disk
 /// `d_base`, the range's first; `offset` is indexed by global disk). Returns the
 /// first grain whose state became non-finite (or `u32::MAX`) and the largest
-/// squared disk displacement since the last neighbour build.
+/// squared disk displacement since the last neighbour build. In a periodic
+/// cell, `arm_moment` (from the chunk of grain `first`) receives each
+/// clump's `Σ arm ⊗ F` (`[xx, xy, yx, yy]`).
 #[allow(clippy::too_many_arguments)]
 pub fn integrate_grains(
     first: usize,
@@ -86,11 +89,59 @@ pub fn integrate_grains(
     loads: &[DiskLoad],
     d_base: usize,
     k: StepConsts,
+    arm_moment: &mut [[Real; 4]],
+) -> (u32, Real) {
+    match k.affine {
+        None => integrate_block::<false>(
+            first,
+            states,
+            kin,
+            c,
+            offset,
+            loads,
+            d_base,
+            k,
+            Mat2::zeros(),
+            arm_moment,
+        ),
+        Some(l) => integrate_block::<true>(
+            first, states, kin, c, offset, loads, d_base, k, l, arm_moment,
+        ),
+    }
+}
+
+/// [`integrate_grains`], with the mean field `l` when `AFFINE`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn integrate_block<const AFFINE: bool>(
+    first: usize,
+    states: &mut [GrainState],
+    kin: &mut [DiskKin],
+    c: GrainConsts,
+    offset: &[Vec2],
+    loads: &[DiskLoad],
+    d_base: usize,
+    k: StepConsts,
+    l: Mat2,
+    arm_moment: &mut [[Real; 4]],
 ) -> (u32, Real) {
     let mut bad = u32::MAX;
     let mut worst: Real = 0.0;
+    arm_moment.fill([0.0; 4]);
+    let c0 = first / STRESS_CHUNK;
     for (o, s) in states.iter_mut().enumerate() {
         let g = first + o;
+        let (d0, d1) = (c.disk_start[g] as usize, c.disk_start[g + 1] as usize);
+        if AFFINE && d1 - d0 > 1 {
+            let m = &mut arm_moment[g / STRESS_CHUNK - c0];
+            for d in d0..d1 {
+                let (a, f) = (rotate(s.cos, s.sin, offset[d]), loads[d - d_base].f);
+                m[0] += a.x * f.x;
+                m[1] += a.x * f.y;
+                m[2] += a.y * f.x;
+                m[3] += a.y * f.y;
+            }
+        }
         let (mut f, mut t) = contact_resultant(g, s, c.disk_start, offset, loads, d_base);
         f += c.mass[g] * k.gravity;
         if k.alpha != 0.0 {
@@ -101,17 +152,16 @@ pub fn integrate_grains(
         s.omega += k.dt * c.inv_inertia[g] * t;
         let x0 = s.pos;
         s.pos += k.dt * s.vel;
-        if let Some(l) = k.affine {
+        if AFFINE {
             s.pos += k.dt * (l * x0);
         }
         s.theta += k.dt * s.omega;
-        let (d0, d1) = (c.disk_start[g] as usize, c.disk_start[g + 1] as usize);
         if d1 - d0 == 1 {
             let kd = &mut kin[d0 - d_base];
             kd.p = s.pos;
             kd.v = s.vel;
             kd.w = s.omega;
-            if let Some(l) = k.affine {
+            if AFFINE {
                 kd.v += l * s.pos;
                 kd.p0 += k.dt * (l * kd.p0);
             }
@@ -123,7 +173,7 @@ pub fn integrate_grains(
             for d in d0..d1 {
                 let kd = &mut kin[d - d_base];
                 place(kd, s, offset[d]);
-                if let Some(l) = k.affine {
+                if AFFINE {
                     kd.v += l * s.pos;
                     kd.p0 += k.dt * (l * kd.p0);
                 }

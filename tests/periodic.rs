@@ -232,3 +232,32 @@ fn a_periodic_cell_refuses_gravity_and_walls() {
     .to_string();
     assert!(err.contains("not both"), "{err}");
 }
+
+#[test]
+fn the_cell_stress_of_clumps_is_love_weber_on_grain_centres() {
+    // Clumps and disks squeezed by the cell servo: the stress the step
+    // sums (disk-centre branches plus each clump's arm moment, per chunk)
+    // is the Love–Weber sum over grain-centre branches through the images.
+    let mut sim = Simulation::new(common::periodic_scene(900, 4, 1)).unwrap();
+    sim.run(3000).unwrap();
+    let c = sim.cell().unwrap();
+    assert!(c.contacts > 100, "contacts: {}", c.contacts);
+    let from_cell = 0.5 * c.stress.trace();
+    let from_pairs = measure::pair_pressure(&sim).unwrap();
+    assert!(
+        ((from_cell - from_pairs) / from_pairs).abs() < 1e-4,
+        "cell {from_cell} Pa, Love–Weber on grain centres {from_pairs} Pa"
+    );
+    // The disk-centre branches alone would be off by the arm moments.
+    let kin = &sim.disks().kin;
+    let mut disk_branch = 0.0;
+    for v in sim.pair_contacts() {
+        let l = kin[v.disk_b as usize].p + v.image - kin[v.disk_a as usize].p;
+        disk_branch -= l.dot(&v.force_on_a);
+    }
+    let disk_branch = disk_branch / (2.0 * c.area() * sim.params().thickness);
+    assert!(
+        ((disk_branch - from_pairs) / from_pairs).abs() > 1e-3,
+        "the clumps' arm moments must matter in this test"
+    );
+}

@@ -138,7 +138,22 @@ pub struct Contacts {
     /// Per block, the later-block disks its pairs touched this step.
     boundary: Vec<Vec<u32>>,
     cursor: Vec<u32>,
+    /// Periodic: the first disk of each chunk of [`STRESS_CHUNK`] grains
+    /// (and one past the last), each block's first chunk, and per chunk
+    /// this step's pair moment `Σ l ⊗ f` over the pairs whose first disk is
+    /// in it (`[xx, xy, yx, yy]`, `l` between the disk centres) with the
+    /// stiffness sums `Σ k_n (l_x n_x)², Σ k_n (l_y n_y)²` and the number
+    /// of pairs in contact. Blocks start on
+    /// chunk boundaries, so every chunk is summed in pair order by one
+    /// block whatever the thread count.
+    chunk_disk: Vec<u32>,
+    block_chunk: Vec<u32>,
+    /// See `chunk_disk`.
+    pub chunk_moment: Vec<[Real; 7]>,
 }
+
+/// Grains per chunk of the periodic cell's stress sums.
+pub const STRESS_CHUNK: usize = 512;
 
 impl Contacts {
     /// Replaces the candidate pairs by `fresh` (sorted, zero history),
@@ -198,8 +213,23 @@ impl Contacts {
         self.block_disk.clear();
         self.block_pair.clear();
         self.block_wall.clear();
+        self.block_chunk.clear();
+        self.chunk_disk.clear();
+        let chunks = n_grains.div_ceil(STRESS_CHUNK).max(1);
+        for c in 0..=chunks {
+            self.chunk_disk
+                .push(disk_start[(c * STRESS_CHUNK).min(n_grains)]);
+        }
+        self.chunk_moment.resize(chunks, [0.0; 7]);
         for b in 0..=nb {
-            let g = b * n_grains / nb;
+            // Inner block boundaries fall on chunk boundaries (blocks are
+            // far larger than a chunk); results do not depend on them.
+            let g = if b == 0 || b == nb {
+                b * n_grains / nb
+            } else {
+                (b * n_grains / nb) / STRESS_CHUNK * STRESS_CHUNK
+            };
+            self.block_chunk.push(g.div_ceil(STRESS_CHUNK) as u32);
             let d = disk_start[g];
             self.block_grain.push(g as u32);
             self.block_disk.push(d);
@@ -209,6 +239,16 @@ impl Contacts {
                 .push(self.walls.partition_point(|w| w.disk < d) as u32);
         }
         self.boundary.resize_with(nb, Vec::new);
+    }
+
+    /// The chunks of [`STRESS_CHUNK`] grains of block `b`.
+    pub fn block_chunks(&self, b: usize) -> std::ops::Range<usize> {
+        self.block_chunk[b] as usize..self.block_chunk[b + 1] as usize
+    }
+
+    /// Number of chunks of [`STRESS_CHUNK`] grains.
+    pub fn chunks(&self) -> usize {
+        self.chunk_moment.len()
     }
 
     /// Number of evaluation blocks.
@@ -253,24 +293,32 @@ impl Contacts {
         );
         let mut images = &self.images[..];
         let periodic = frame.is_some();
+        let (bc, chunk_disk) = (&self.block_chunk, &self.chunk_disk[..]);
+        let mut moments = &mut self.chunk_moment[..];
         let mut boundary = self.boundary[..nb].iter_mut();
         let parts = (0..nb).map(move |b| {
             let np = (bp[b + 1] - bp[b]) as usize;
             let nd = (bd[b + 1] - bd[b]) as usize;
             let (img, rest) = images.split_at(if periodic { np } else { 0 });
             images = rest;
+            let nc = if periodic {
+                (bc[b + 1] - bc[b]) as usize
+            } else {
+                0
+            };
             (
                 take_front(&mut pairs, np),
                 take_front(&mut forces, np),
                 take_front(&mut loads, nd),
                 img,
+                take_front(&mut moments, nc),
                 boundary.next().expect("one boundary list per block"),
             )
         });
         crate::team::blocks(
             team,
             parts,
-            |b, (p, f, l, img, boundary)| {
+            |b, (p, f, l, img, m, boundary)| {
                 let block = Block {
                     d0: bd[b] as usize,
                     d1: bd[b + 1] as usize,
@@ -280,8 +328,15 @@ impl Contacts {
                     boundary,
                 };
                 match frame {
-                    None => eval_block::<false>(block, &[], &NO_CELL, kin, law),
-                    Some(fr) => eval_block::<true>(block, img, fr, kin, law),
+                    None => eval_block::<false>(block, &[], &NO_CELL, kin, law, Moments::none()),
+                    Some(fr) => {
+                        let c0 = bc[b] as usize;
+                        let moments = Moments {
+                            chunk_disk: &chunk_disk[c0..],
+                            out: m,
+                        };
+                        eval_block::<true>(block, img, fr, kin, law, moments)
+                    }
                 }
             },
             |a, b| a || b,
@@ -411,6 +466,22 @@ struct Block<'a> {
     boundary: &'a mut Vec<u32>,
 }
 
+/// Where a periodic block sums its pairs' moments: the first disks of its
+/// chunks (from the block's first chunk on) and their sums.
+struct Moments<'a> {
+    chunk_disk: &'a [u32],
+    out: &'a mut [[Real; 7]],
+}
+
+impl Moments<'_> {
+    fn none() -> Moments<'static> {
+        Moments {
+            chunk_disk: &[],
+            out: &mut [],
+        }
+    }
+}
+
 /// The frame of a scene without a cell (never read).
 const NO_CELL: CellFrame = CellFrame {
     h: Mat2::new(0.0, 0.0, 0.0, 0.0),
@@ -426,7 +497,11 @@ fn eval_block<const PERIODIC: bool>(
     frame: &CellFrame,
     kin: &[DiskKin],
     law: &LawParams,
+    moments: Moments,
 ) -> bool {
+    let Moments { chunk_disk, out } = moments;
+    out.fill([0.0; 7]);
+    let mut chunk = 0;
     let Block {
         d0,
         d1,
@@ -453,15 +528,30 @@ fn eval_block<const PERIODIC: bool>(
             let (i, j) = (p.i as usize, p.j as usize);
             let (a, b) = (&kin[i], &kin[j]);
             let n = Vec2::new(gap.nx[slot], gap.ny[slot]);
-            *f = if PERIODIC {
+            *f = if PERIODIC && gap.overlap[slot] > 0.0 {
+                // The image moves at L·H·n relative to the disk itself.
                 let mut b = *b;
-                b.v += frame.l * image(&frame.h, images[c * BATCH + slot]);
+                b.v += frame.l * Vec2::new(gap.sx[slot], gap.sy[slot]);
                 law::disk_disk(p, a, &b, n, gap.overlap[slot], law)
             } else {
                 law::disk_disk(p, a, b, n, gap.overlap[slot], law)
             };
             if f.delta > 0.0 {
                 deep |= f.delta > p.limit;
+                if PERIODIC {
+                    while i as u32 >= chunk_disk[chunk + 1] {
+                        chunk += 1;
+                    }
+                    let (lx, ly) = (gap.dx[slot], gap.dy[slot]);
+                    let m = &mut out[chunk];
+                    m[0] += lx * f.f.x;
+                    m[1] += lx * f.f.y;
+                    m[2] += ly * f.f.x;
+                    m[3] += ly * f.f.y;
+                    m[4] += law.kn * (lx * n.x) * (lx * n.x);
+                    m[5] += law.kn * (ly * n.y) * (ly * n.y);
+                    m[6] += 1.0;
+                }
                 let (ti, tj) = law::arm_torques(a.r, b.r, f.delta, p.hist);
                 let li = &mut loads[i - d0];
                 li.f += f.f;
@@ -494,6 +584,9 @@ struct Gaps {
     nx: [Real; BATCH],
     ny: [Real; BATCH],
     overlap: [Real; BATCH],
+    /// Periodic: the image's lattice shift `H·n` of each pair.
+    sx: [Real; BATCH],
+    sy: [Real; BATCH],
 }
 
 impl Default for Gaps {
@@ -506,6 +599,8 @@ impl Default for Gaps {
             nx: [0.0; BATCH],
             ny: [0.0; BATCH],
             overlap: [0.0; BATCH],
+            sx: [0.0; BATCH],
+            sy: [0.0; BATCH],
         }
     }
 }
@@ -529,6 +624,8 @@ impl Gaps {
         for (k, (p, &n)) in pairs.iter().zip(images).enumerate() {
             let (a, b) = (&kin[p.i as usize], &kin[p.j as usize]);
             let shift = image(h, n);
+            self.sx[k] = shift.x;
+            self.sy[k] = shift.y;
             self.dx[k] = b.p.x + shift.x - a.p.x;
             self.dy[k] = b.p.y + shift.y - a.p.y;
             self.rsum[k] = a.r + b.r;

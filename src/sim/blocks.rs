@@ -57,20 +57,28 @@ pub(super) fn finish_blocks(
     mut kin: &mut [DiskKin],
     mut loads: &mut [crate::contact::DiskLoad],
     mut wall_forces: &mut [(Vec2, Real)],
+    mut arm_moment: &mut [[Real; 4]],
 ) -> BlockOut {
+    let periodic = !arm_moment.is_empty();
     let parts = (0..ctx.contacts.blocks()).map(move |b| {
         let r = ctx.contacts.block(b);
+        let chunks = if periodic {
+            ctx.contacts.block_chunks(b).len()
+        } else {
+            0
+        };
         (
             take_front(&mut states, r.grains.len()),
             take_front(&mut kin, r.disks.len()),
             take_front(&mut loads, r.disks.len()),
             take_front(&mut wall_forces, r.walls.len()),
+            take_front(&mut arm_moment, chunks),
         )
     });
     crate::team::blocks(
         team,
         parts,
-        |b, (s, k, l, w)| finish_block(ctx, b, s, k, l, w),
+        |b, (s, k, l, w, m)| finish_block(ctx, b, s, k, l, w, m),
         BlockOut::join,
     )
     .expect("at least one block")
@@ -85,6 +93,7 @@ pub(super) fn finish_block(
     kin: &mut [DiskKin],
     loads: &mut [crate::contact::DiskLoad],
     wall_forces: &mut [(Vec2, Real)],
+    arm_moment: &mut [[Real; 4]],
 ) -> BlockOut {
     let range = ctx.contacts.block(b);
     let d0 = range.disks.start;
@@ -120,6 +129,7 @@ pub(super) fn finish_block(
         loads,
         d0,
         ctx.step,
+        arm_moment,
     );
     BlockOut {
         bad,
@@ -136,5 +146,9 @@ impl Simulation {
             .min(self.params.threads)
             .clamp(1, MAX_BLOCKS);
         self.contacts.set_blocks(blocks, &self.grains.disk_start);
+        if self.cell.is_some() {
+            self.cell_arm_moment
+                .resize(self.contacts.chunks(), [0.0; 4]);
+        }
     }
 }

@@ -1,10 +1,9 @@
 //! The simulation's periodic cell: bringing grains back into the cell at a
-//! neighbour build, the cell's stress and stiffness from this step's
-//! contacts (Love–Weber, before the grains move), and the cell's own step
-//! (deform, then the velocity gradient of the next step from its drive).
+//! neighbour build, the mean field in the disks' velocities of a new
+//! simulation, and the cell's own step: its stress and stiffness from this
+//! step's contacts (Love–Weber) and its deformation.
 
 use super::*;
-use crate::model::cell::image;
 
 impl Simulation {
     /// The least width of a periodic cell for these disks: twice the
@@ -82,61 +81,47 @@ impl Simulation {
                 let kd = &mut self.disks.kin[d];
                 if d1 - d0 == 1 {
                     kd.p = s.pos;
+                    kd.v = s.vel;
                 } else {
                     place(kd, &s, self.disks.offset[d]);
                 }
                 // The mean-field velocity at the new place.
-                if d1 - d0 == 1 {
-                    kd.v = s.vel;
-                }
                 kd.v += l * s.pos;
             }
         }
         Ok(())
     }
 
-    /// The cell's Love–Weber stress `σ = −(1/V) Σ_pairs l ⊗ f_a`, `l` the
-    /// branch between the grains' centres through the pair's image, and
-    /// its stiffness per axis `Σ k_n (l_i n_i)²/V`, from this step's
-    /// forces at the positions they were computed at. One pass over the
-    /// pairs in their order, so any thread count gives the same bits.
-    pub(super) fn measure_cell(&mut self) {
-        let Some(cell) = &self.cell else {
-            return;
-        };
-        let h = cell.h;
-        let (kin, states, grain_of) = (&self.disks.kin, &self.grains.state, &self.disks.grain);
-        let kn = self.params.kn;
-        let mut s = Mat2::zeros();
-        let mut m = [0.0; 2];
-        let mut contacts = 0u32;
-        let c = &self.contacts;
-        for (k, (p, f)) in c.pairs.iter().zip(&c.forces).enumerate() {
-            if f.delta <= 0.0 {
-                continue;
-            }
-            let (i, j) = (p.i as usize, p.j as usize);
-            let shift = image(&h, c.images[k]);
-            let l = states[grain_of[j] as usize].pos + shift - states[grain_of[i] as usize].pos;
-            s += l * f.f.transpose();
-            let branch = kin[j].p + shift - kin[i].p;
-            let n = branch / branch.norm();
-            m[0] += kn * (l.x * n.x).powi(2);
-            m[1] += kn * (l.y * n.y).powi(2);
-            contacts += 1;
-        }
-        let cell = self.cell.as_mut().expect("checked above");
-        let v = cell.area() * self.params.thickness;
-        cell.stress = -s / v;
-        cell.modulus = [m[0] / v, m[1] / v];
-        cell.contacts = contacts;
-    }
-
-    /// The cell's part of `apply_controllers`: the work of this step and
-    /// the deformation by this step's `L`.
+    /// The cell's part of `apply_controllers`: its stress from this
+    /// step's contacts, the work of this step and the deformation by this
+    /// step's `L` (the grains moved with it in the integrator).
+    ///
+    /// The stress is Love–Weber, `σ = −(1/V) Σ_pairs l ⊗ f_a` with `l`
+    /// between the grains' centres through the pair's image: the pairs'
+    /// moments on the disk-centre branches (summed by the contact loop)
+    /// plus each clump's `Σ arm ⊗ F` over its disks (summed by the
+    /// integrator), both per chunk of grains and added here in chunk order,
+    /// so any thread count gives the same bits.
     pub(super) fn drive_cell(&mut self) -> Result<(), SimError> {
         let (dt, t) = (self.dt, self.params.thickness);
+        let mut s = [0.0; 7];
+        for (m, a) in self.contacts.chunk_moment.iter().zip(
+            self.cell_arm_moment
+                .iter()
+                .chain(std::iter::repeat(&[0.0; 4])),
+        ) {
+            for k in 0..7 {
+                s[k] += m[k];
+            }
+            for k in 0..4 {
+                s[k] += a[k];
+            }
+        }
         let cell = self.cell.as_mut().expect("a periodic scene");
+        let v = cell.area() * t;
+        cell.stress = -Mat2::new(s[0], s[1], s[2], s[3]) / v;
+        cell.modulus = [s[4] / v, s[5] / v];
+        cell.contacts = s[6] as u32;
         self.guard.work += cell.work(t, dt);
         cell.deform(dt);
         self.check_cell_width()

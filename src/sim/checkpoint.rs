@@ -90,6 +90,7 @@ impl Simulation {
             walls: self.walls.clone(),
             cell: self.cell.clone(),
             cell_build_h: self.cell_build_h,
+            cell_arm_moment: self.cell_arm_moment.clone(),
             cell_min_width: self.cell_min_width,
             cell_reach: self.cell_reach,
             contacts: self.contacts.clone(),

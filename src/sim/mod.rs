@@ -9,9 +9,10 @@
 //!    blocks, add the wall contacts, take a leapfrog step of each grain and
 //!    place its disks (parallel over the same blocks);
 //! 4. `apply_controllers` — sum the wall forces, set wall speeds from their
-//!    drives, move the walls (or deform the periodic cell by the velocity
-//!    gradient set, between stages 2 and 3, from the stress of this step's
-//!    contacts); refresh the automatic time step when due;
+//!    drives, move the walls (or: the periodic cell's stress from this
+//!    step's contacts and its deformation by this step's velocity
+//!    gradient, set from its drive between stages 2 and 3); refresh the
+//!    automatic time step when due;
 //! 5. `measure` — the periodic energy-balance check for instability.
 //!
 //! Stages 2 and 3 are the only parallel ones; they run on a [`Team`] whose
@@ -57,6 +58,8 @@ pub struct Simulation {
     cell: Option<Cell>,
     /// The cell matrix at the last neighbour build.
     cell_build_h: Mat2,
+    /// Per chunk of grains, the clumps' arm moments of this step.
+    cell_arm_moment: Vec<[Real; 4]>,
     /// The least width the cell may have: twice the largest grain's
     /// diameter and the skin (m).
     cell_min_width: Real,
@@ -105,13 +108,10 @@ impl Simulation {
         self.update_neighbors()?;
         let t1 = Instant::now();
         let deep = self.compute_contacts();
-        if self.cell.is_some() {
-            self.measure_cell();
-            // This step's velocity gradient, from this step's stress.
-            let dt = self.dt;
-            if let Some(cell) = &mut self.cell {
-                cell.set_rate(dt);
-            }
+        if let Some(cell) = &mut self.cell {
+            // This step's velocity gradient: the drive a stage set, on the
+            // stress of the last step.
+            cell.set_rate(self.dt);
         }
         let t2 = Instant::now();
         self.integrate(deep)?;
@@ -347,6 +347,7 @@ impl Simulation {
             &mut self.disks.kin,
             &mut loads,
             &mut wall_forces,
+            &mut self.cell_arm_moment,
         );
         self.contacts.put_outputs(loads, wall_forces);
         if deep || out.deep_wall {
