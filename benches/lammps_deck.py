@@ -16,18 +16,13 @@ periodic = len(sys.argv) > 5 and sys.argv[5] == "periodic"
 rows, (xlo, xhi, ylo, yhi) = read_packing(src)
 W, H = xhi - xlo, yhi - ylo
 rho, relax, dt = 2650.0, 2000, 1.8249e-7
-# Walls at constant speed 0.5*rate*L: the area strain 1-(1-rate t)^2 reaches EV at
-t_end = (1 - math.sqrt(1 - ev)) / rate
-steps = relax + int(math.ceil(t_end / dt / 1000.0)) * 1000 + 1000
-if periodic:
-    # L = L0 exp(-rate t) on each axis: area strain 1 - exp(-2 rate t).
-    t_end = -math.log(1 - ev) / (2 * rate)
-    steps = int(math.ceil(t_end / dt / 1000.0)) * 1000 + 1000
-    write_data(out + ".data", rows, (xlo, xhi, ylo, yhi))
-    with open(out + ".in", "w") as f:
-        f.write(f"""units si
+
+
+def header(boundary):
+    """The deck's first lines: the packing, the contact law, the integrator."""
+    return f"""units si
 dimension 2
-boundary p p p
+boundary {boundary}
 atom_style sphere
 atom_modify map array
 comm_modify vel yes
@@ -40,7 +35,18 @@ neigh_modify delay 0 every 1 check yes
 fix nve all nve/sphere disc
 fix 2d all enforce2d
 timestep {dt!r}
-compute st all stress/atom NULL pair
+"""
+
+# Walls at constant speed 0.5*rate*L: the area strain 1-(1-rate t)^2 reaches EV at
+t_end = (1 - math.sqrt(1 - ev)) / rate
+steps = relax + int(math.ceil(t_end / dt / 1000.0)) * 1000 + 1000
+if periodic:
+    # L = L0 exp(-rate t) on each axis: area strain 1 - exp(-2 rate t).
+    t_end = -math.log(1 - ev) / (2 * rate)
+    steps = int(math.ceil(t_end / dt / 1000.0)) * 1000 + 1000
+    write_data(out + ".data", rows, (xlo, xhi, ylo, yhi))
+    with open(out + ".in", "w") as f:
+        f.write(header("p p p") + f"""compute st all stress/atom NULL pair
 compute sxx all reduce sum c_st[1]
 compute syy all reduce sum c_st[2]
 variable area equal "lx*ly"
@@ -58,22 +64,7 @@ run {steps}
 write_data(out + ".data", rows, (xlo, xhi, ylo, yhi), pad=1e-3)
 move = f"0.5*{rate!r}*(step>{relax})*(step-{relax})*{dt!r}"
 with open(out + ".in", "w") as f:
-    f.write(f"""units si
-dimension 2
-boundary f f p
-atom_style sphere
-atom_modify map array
-comm_modify vel yes
-read_data {out}.data
-set type 1 density/disc {rho}
-pair_style gran/hooke/history 1e8 1e8 333942 0 0.25 0
-pair_coeff * *
-neighbor 4e-5 bin
-neigh_modify delay 0 every 1 check yes
-fix nve all nve/sphere disc
-fix 2d all enforce2d
-timestep {dt!r}
-variable dx equal "{move}*{W!r}"
+    f.write(header("f f p") + f"""variable dx equal "{move}*{W!r}"
 variable dy equal "{move}*{H!r}"
 variable mdx equal "-v_dx"
 variable mdy equal "-v_dy"

@@ -85,18 +85,7 @@ impl BroadPhase {
             self.cell_of.push(c);
             self.cell_start[c as usize + 1] += 1;
         }
-        for c in 0..ncell {
-            self.cell_start[c + 1] += self.cell_start[c];
-        }
-        self.cell_items.clear();
-        self.cell_items.resize(n, 0);
-        {
-            let mut fill = self.cell_start.clone();
-            for (d, &c) in self.cell_of.iter().enumerate() {
-                self.cell_items[fill[c as usize] as usize] = d as u32;
-                fill[c as usize] += 1;
-            }
-        }
+        self.sort_into_cells(ncell);
 
         for i in 0..n {
             let a = kin[i];
@@ -187,18 +176,7 @@ impl BroadPhase {
             self.wrapped.push(q);
             self.cell_start[c as usize + 1] += 1;
         }
-        for c in 0..ncell {
-            self.cell_start[c + 1] += self.cell_start[c];
-        }
-        self.cell_items.clear();
-        self.cell_items.resize(n, 0);
-        {
-            let mut fill = self.cell_start.clone();
-            for (d, &c) in self.cell_of.iter().enumerate() {
-                self.cell_items[fill[c as usize] as usize] = d as u32;
-                fill[c as usize] += 1;
-            }
-        }
+        self.sort_into_cells(ncell);
 
         let mut near: Vec<(u32, [i8; 2])> = std::mem::take(&mut self.near_images);
         for i in 0..n {
@@ -250,6 +228,22 @@ impl BroadPhase {
         }
         self.near_images = near;
         Ok(())
+    }
+
+    /// From the counts in `cell_start[c + 1]` and each disk's cell, the
+    /// cells' start offsets and their disks in `cell_items` (a counting
+    /// sort, disks in index order within a cell).
+    fn sort_into_cells(&mut self, ncell: usize) {
+        for c in 0..ncell {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.cell_items.clear();
+        self.cell_items.resize(self.cell_of.len(), 0);
+        let mut fill = self.cell_start.clone();
+        for (d, &c) in self.cell_of.iter().enumerate() {
+            self.cell_items[fill[c as usize] as usize] = d as u32;
+            fill[c as usize] += 1;
+        }
     }
 
     /// Bytes held by the grid and scratch buffers.

@@ -33,8 +33,9 @@ impl Simulation {
         };
         let (wx, wy) = cell.widths();
         let width = wx.min(wy);
-        // `!(a >= b)` also catches a NaN or inverted cell.
-        if !(width >= self.cell_min_width) || !(cell.area() > 0.0) {
+        // A NaN or inverted cell fails too.
+        let wide = width >= self.cell_min_width && cell.area() > 0.0;
+        if !wide {
             return Err(SimError::CellTooNarrow {
                 step: self.step,
                 width,
