@@ -21,6 +21,29 @@ def strip(v):
     return v
 
 
+# Fields added by later issues that an older side lacks: where only one
+# side has one, it is set aside and the rest compared (issue 16: the
+# history's tau_xy and gamma_xy, a shear stage's shear0).
+ADDED_FIELDS = {"tau_xy", "gamma_xy", "shear0"}
+
+
+def set_aside_added(a, b):
+    """Drops, in place, the ADDED_FIELDS only one side has; True if any."""
+    dropped = False
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in ADDED_FIELDS:
+            if (k in a) != (k in b):
+                a.pop(k, None)
+                b.pop(k, None)
+                dropped = True
+        for k in set(a) & set(b):
+            dropped |= set_aside_added(a[k], b[k])
+    elif isinstance(a, list) and isinstance(b, list):
+        for x, y in zip(a, b):
+            dropped |= set_aside_added(x, y)
+    return dropped
+
+
 def first_diff(a, b, path=""):
     if type(a) != type(b):
         return f"{path}: {a!r:.80} != {b!r:.80}"
@@ -80,7 +103,7 @@ def compare_file(rel, a, b):
         return d, note
     if name.endswith(".json"):
         ja, jb = strip(unwrap(json.load(open(a)))), strip(unwrap(json.load(open(b))))
-        note = ""
+        note = " (fields added since on one side only: set aside)" if set_aside_added(ja, jb) else ""
         if name == "final_state.json" and isinstance(ja.get("sim"), dict) and isinstance(jb.get("sim"), dict):
             # The last step's forces, kept in checkpoints since issue 15: a
             # side without them is compared on the rest.
