@@ -68,7 +68,7 @@ pub struct Cell {
     /// Contact stiffness of the cell along x and y in the last step (Pa
     /// per unit strain): `Σ k_n (l_i n_i)² / V`, what the servo divides by.
     pub modulus: [Real; 2],
-    /// Grain contacts in the last step.
+    /// Disk–disk contact points in the last step.
     pub contacts: u32,
 }
 
