@@ -5,6 +5,9 @@
 //! checkpoint it ends bit-identical; simple shear with walls and
 //! pluviation in a cell are refused with the field named.
 
+mod common;
+
+use common::physics;
 use grainlab::io::preset::Preset;
 use grainlab::protocol::Run;
 use std::path::Path;
@@ -39,23 +42,6 @@ record_every = 500
 
 fn lib() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/shape_library"))
-}
-
-/// The JSON of a checkpoint without its wall-clock times.
-fn physics(text: &str) -> serde_json::Value {
-    fn strip(v: &mut serde_json::Value) {
-        match v {
-            serde_json::Value::Object(m) => {
-                m.remove("wall_s");
-                m.values_mut().for_each(strip);
-            }
-            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
-            _ => {}
-        }
-    }
-    let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
-    strip(&mut v);
-    v
 }
 
 fn build(text: &str) -> Result<Run, String> {

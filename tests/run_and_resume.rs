@@ -9,6 +9,7 @@
 
 mod common;
 
+use common::physics;
 use grainlab::io::preset::Preset;
 use grainlab::protocol::Run;
 use std::path::{Path, PathBuf};
@@ -45,25 +46,6 @@ fn setup(tag: &str) -> (PathBuf, PathBuf) {
 
 fn lib() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/shape_library"))
-}
-
-/// The JSON of a checkpoint without its wall-clock times (which differ
-/// between any two runs) and so without the checksum of its body.
-fn physics(text: &str) -> serde_json::Value {
-    fn strip(v: &mut serde_json::Value) {
-        match v {
-            serde_json::Value::Object(m) => {
-                m.remove("wall_s");
-                m.remove("sha256");
-                m.values_mut().for_each(strip);
-            }
-            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
-            _ => {}
-        }
-    }
-    let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
-    strip(&mut v);
-    v
 }
 
 fn build() -> Run {

@@ -195,3 +195,22 @@ pub fn interrupt_when(
     err.read_to_string(&mut seen).unwrap();
     (child.wait().unwrap().code(), seen)
 }
+
+/// The JSON of a checkpoint without its wall-clock times (which differ
+/// between any two runs) and so without the checksum of its body.
+pub fn physics(text: &str) -> serde_json::Value {
+    fn strip(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                m.remove("wall_s");
+                m.remove("sha256");
+                m.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+    strip(&mut v);
+    v
+}
