@@ -187,6 +187,16 @@ impl Cell {
     }
 }
 
+/// The box `[x0, x1, y0, y1]` around the cell spanned by `h` (its corner
+/// at the origin), for drawing.
+pub fn bounding_box(h: &Mat2) -> [Real; 4] {
+    let xs = [0.0, h[(0, 0)], h[(0, 1)], h[(0, 0)] + h[(0, 1)]];
+    let ys = [0.0, h[(1, 0)], h[(1, 1)], h[(1, 0)] + h[(1, 1)]];
+    let lo = |v: [Real; 4]| v.iter().cloned().fold(Real::INFINITY, Real::min);
+    let hi = |v: [Real; 4]| v.iter().cloned().fold(Real::NEG_INFINITY, Real::max);
+    [lo(xs), hi(xs), lo(ys), hi(ys)]
+}
+
 /// The lattice vector `h·n`.
 #[inline(always)]
 pub fn image(h: &Mat2, n: [i8; 2]) -> Vec2 {

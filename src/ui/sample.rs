@@ -133,11 +133,7 @@ fn box_bounds(app: &App) -> Option<[Real; 4]> {
         return Some(w);
     }
     if let Some(h) = app.cell {
-        let xs = [0.0, h[(0, 0)], h[(0, 1)], h[(0, 0)] + h[(0, 1)]];
-        let ys = [0.0, h[(1, 0)], h[(1, 1)], h[(1, 0)] + h[(1, 1)]];
-        let lo = |v: [Real; 4]| v.iter().cloned().fold(Real::INFINITY, Real::min);
-        let hi = |v: [Real; 4]| v.iter().cloned().fold(Real::NEG_INFINITY, Real::max);
-        return Some([lo(xs), hi(xs), lo(ys), hi(ys)]);
+        return Some(crate::model::cell::bounding_box(&h));
     }
     let shapes = app.shapes.as_deref()?;
     let mut b = [Real::MAX, Real::MIN, Real::MAX, Real::MIN];

@@ -171,14 +171,7 @@ impl Draw for Sample {
 /// The sample figure of `sim`, titled `title`.
 pub fn sample(sim: &Simulation, title: &str) -> Result<Figure, String> {
     let disks: Vec<(Vec2, Real)> = sim.disks().kin.iter().map(|d| (d.p, d.r)).collect();
-    let cell_bounds = sim.cell().map(|c| {
-        let h = c.h;
-        let xs = [0.0, h[(0, 0)], h[(0, 1)], h[(0, 0)] + h[(0, 1)]];
-        let ys = [0.0, h[(1, 0)], h[(1, 1)], h[(1, 0)] + h[(1, 1)]];
-        let lo = |v: [Real; 4]| v.iter().cloned().fold(Real::INFINITY, Real::min);
-        let hi = |v: [Real; 4]| v.iter().cloned().fold(Real::NEG_INFINITY, Real::max);
-        [lo(xs), hi(xs), lo(ys), hi(ys)]
-    });
+    let cell_bounds = sim.cell().map(|c| crate::model::cell::bounding_box(&c.h));
     let bounds = match (sim.walls(), cell_bounds) {
         (Some(w), _) => w.pos,
         (None, Some(b)) => b,
