@@ -412,3 +412,61 @@ fn keys_map_to_commands() {
     release.kind = crossterm::event::KeyEventKind::Release;
     assert_eq!(action(release), None, "key releases do nothing");
 }
+
+/// The sample panel of one round grain at `x` (m) in a 4 mm periodic cell.
+fn cell_panel(x: f64) -> Vec<Vec<String>> {
+    let mut a = App::new(true, false);
+    a.sample = 1;
+    a.shapes = Some(Arc::new(Shapes {
+        start: vec![0, 1],
+        offset: vec![Vec2::zeros()],
+        radius: vec![4e-4],
+    }));
+    a.poses = vec![Pose {
+        pos: Vec2::new(x, 2e-3),
+        cos: 1.0,
+        sin: 0.0,
+    }];
+    a.cell = Some(grainlab::math::Mat2::new(4e-3, 0.0, 0.0, 4e-3));
+    let theme = ui::theme::Theme::new(true);
+    let mut t = Terminal::new(TestBackend::new(60, 24)).unwrap();
+    t.draw(|f| ui::sample::render(f, f.area(), &a, &theme))
+        .unwrap();
+    let b = t.backend().buffer();
+    (0..b.area.height)
+        .map(|y| {
+            (0..b.area.width)
+                .map(|x| b[(x, y)].symbol().to_string())
+                .collect()
+        })
+        .collect()
+}
+
+/// Braille cells with dots in columns `cols` of the middle rows.
+fn dots(panel: &[Vec<String>], cols: std::ops::Range<usize>) -> usize {
+    panel[6..18]
+        .iter()
+        .flat_map(|row| row[cols.clone()].iter())
+        .filter(|s| s.chars().any(|c| ('\u{2801}'..='\u{28FF}').contains(&c)))
+        .count()
+}
+
+#[test]
+fn a_grain_across_the_cell_side_is_drawn_on_both_sides() {
+    // The panel shows the 4 mm cell across its width; the cell's outline
+    // sits in the outer columns, so look well inside it.
+    let (left, right) = (11..20, 40..50);
+    let centred = cell_panel(2e-3);
+    assert_eq!(
+        dots(&centred, left.clone()),
+        0,
+        "a centred grain is not near the sides"
+    );
+    assert_eq!(dots(&centred, right.clone()), 0);
+    let across = cell_panel(3.9e-3);
+    assert!(dots(&across, right) > 0, "the part inside the right side");
+    assert!(
+        dots(&across, left) > 0,
+        "the part wrapped round to the left side"
+    );
+}
