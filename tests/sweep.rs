@@ -365,3 +365,61 @@ fn duplicate_jobs_and_missing_shards_are_refused() {
         "{err}"
     );
 }
+
+/// `boundary = "periodic"` puts every job of a sweep in a periodic cell of
+/// the sample's size (each job's preset says so, and a separate run of it
+/// gives the job's numbers); a sweep that would pluviate in a cell is
+/// refused, naming the field, with exit code 2.
+#[test]
+fn a_periodic_sweep_runs_its_jobs_in_cells() {
+    let d = dir("periodic");
+    let sweep = d.join("sweep.toml");
+    let text = SWEEP.replace("seeds = 2", "seeds = [1]\nboundary = \"periodic\"");
+    std::fs::write(&sweep, text.replace("[0.05, 0.3]", "[0.3]")).unwrap();
+    let out = d.join("out");
+    grainlab(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--jobs",
+        "1",
+    ]);
+    let key = "circles_compaction_csr0.300_seed1";
+    let job = out.join(key);
+    let preset = std::fs::read_to_string(job.join("preset.toml")).unwrap();
+    assert!(preset.contains("boundary = \"periodic\""), "{preset}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(job.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["boundary"], "periodic", "{summary}");
+    assert!(summary["cell"].is_object(), "{summary}");
+    let alone = d.join("alone");
+    grainlab(&[
+        "run",
+        job.join("preset.toml").to_str().unwrap(),
+        "--out",
+        alone.to_str().unwrap(),
+        "--quiet",
+    ]);
+    for f in ["history.csv", "final_packing.csv"] {
+        let a = std::fs::read_to_string(job.join(f)).unwrap();
+        let b = std::fs::read_to_string(alone.join(f)).unwrap();
+        assert!(
+            a == b,
+            "{key}/{f}: the periodic sweep's job differs from a separate run"
+        );
+    }
+
+    std::fs::write(&sweep, text.replace("[\"compaction\"]", "[\"pluviation\"]")).unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_grainlab"))
+        .args(["sweep", sweep.to_str().unwrap(), "--out"])
+        .arg(d.join("refused"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("sweep.toml") && err.contains("sample.boundary") && err.contains("pluviation"),
+        "{err}"
+    );
+}

@@ -17,6 +17,7 @@ pub use run::{by_sample, outcome, pending, run, run_sample, Done};
 use crate::error::InputError;
 use crate::io::preset::{OutputSpec, PreparationSpec, Preset, SampleSpec};
 use crate::math::Real;
+use crate::protocol::recipe::Boundary;
 use crate::protocol::stages::cyclic::Cyclic;
 use crate::protocol::stages::undrained::{Direction, Undrained};
 use crate::protocol::StageSpec;
@@ -45,6 +46,10 @@ pub struct SweepSpec {
     /// Sample size (m). Default 5 mm.
     #[serde(default = "five_mm")]
     pub size: Real,
+    /// `"walls"` (the paper's box, the default) or `"periodic"` (a
+    /// periodic cell of the same size; compaction preparations only).
+    #[serde(default)]
+    pub boundary: Boundary,
     /// Undrained monotonic shear of every sample to γ = 15 %, in these
     /// directions: its peak and phase transformation are reported beside
     /// the CSR–N curves. Default `["compression"]`; `[]` for none.
@@ -121,6 +126,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
     (
         "sweep_paper_cycles",
         include_str!("../../presets/sweep_paper_cycles.toml"),
+    ),
+    (
+        "sweep_periodic",
+        include_str!("../../presets/sweep_periodic.toml"),
+    ),
+    (
+        "sweep_periodic_large",
+        include_str!("../../presets/sweep_periodic_large.toml"),
     ),
 ];
 
@@ -225,6 +238,7 @@ impl SweepSpec {
             material: material.to_string(),
             width: self.size,
             height: self.size,
+            boundary: self.boundary,
             ..SampleSpec::default()
         };
         let prep =
