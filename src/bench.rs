@@ -117,41 +117,143 @@ pub fn run(
     threads: usize,
     boundary: Boundary,
 ) -> Result<BenchReport, BenchError> {
-    let mut sim = Simulation::new(scene(packing, threads, boundary)?)?;
-    sim.run(warmup)?;
-    let rebuilds0 = sim.rebuilds();
-    let timers0 = sim.timers();
-    let t0 = Instant::now();
-    sim.run(steps)?;
-    let wall_s = t0.elapsed().as_secs_f64();
-    let contacts = sim.contacts().active_pairs();
-    let (disks, grains) = (sim.disks().len(), sim.grains().len());
-    let ns = wall_s * 1e9 / steps as f64;
-    let (t1, per) = (sim.timers(), 1e9 / (steps as f64 * disks as f64));
-    let stage = |a: std::time::Duration, b: std::time::Duration| (a - b).as_secs_f64() * per;
-    Ok(BenchReport {
-        steps,
-        wall_s,
-        ns_per_particle_step: ns / disks as f64,
-        ns_per_grain_step: ns / grains as f64,
-        contacts,
-        contacts_per_s: contacts as f64 * steps as f64 / wall_s,
-        threads,
-        parallel_blocks: sim.contacts().blocks(),
-        disks,
-        grains,
-        rebuilds: sim.rebuilds() - rebuilds0,
-        heap_bytes_per_disk: sim.heap_bytes() as f64 / disks as f64,
-        candidate_pairs: sim.contacts().pairs.len(),
-        stage_ns_per_particle_step: StageNs {
-            update_neighbors: stage(t1.update_neighbors, timers0.update_neighbors),
-            compute_contacts: stage(t1.compute_contacts, timers0.compute_contacts),
-            apply_controllers: stage(t1.apply_controllers, timers0.apply_controllers),
-            integrate: stage(t1.integrate, timers0.integrate),
-            measure: stage(t1.measure, timers0.measure),
-        },
-        boundary,
+    let mut timed = Timed::new(packing, warmup, threads, boundary)?;
+    timed.run(steps)?;
+    Ok(timed.report(boundary))
+}
+
+/// The same grains between walls and in a periodic cell, timed in
+/// alternating slices of steps, so that both see the same machine. Both
+/// without gravity, both boundaries at rest, so that only the boundary
+/// differs. Each scene may have its own packing of the same grains: a
+/// packing made between walls and put in a cell loses the wall layer's
+/// contacts and unloads (the layers of two walls nest into each other
+/// across the side), so a fair comparison gives the cell the grains as
+/// consolidated in a cell (`benches/periodic_speed.sh`).
+#[derive(Debug, Clone, Serialize)]
+pub struct Comparison {
+    /// The walled scene, without gravity, over all its slices.
+    pub walls: BenchReport,
+    /// The periodic scene over all its slices.
+    pub periodic: BenchReport,
+    /// Slices each scene was timed in.
+    pub slices: u64,
+    /// Periodic over walled ns per grain-step, all slices together.
+    pub ratio: f64,
+    /// The median over the slices of the same ratio, slice by slice.
+    pub median_slice_ratio: f64,
+}
+
+/// Builds the walled scene on `packing` and the cell on `cell_packing`,
+/// runs `warmup` untimed steps of each, then times `steps` of each in
+/// `slices` alternating slices (walls, cell, walls, …).
+pub fn compare(
+    packing: &Path,
+    cell_packing: &Path,
+    steps: u64,
+    warmup: u64,
+    threads: usize,
+    slices: u64,
+) -> Result<Comparison, BenchError> {
+    let slices = slices.clamp(1, steps);
+    let mut weightless = scene(packing, threads, Boundary::Walls)?;
+    weightless.params.gravity = Vec2::zeros();
+    let mut walls = Timed::start(Simulation::new(weightless)?, warmup)?;
+    let mut cell = Timed::new(cell_packing, warmup, threads, Boundary::Periodic)?;
+    let mut ratios = Vec::with_capacity(slices as usize);
+    for k in 0..slices {
+        let n = steps * (k + 1) / slices - steps * k / slices;
+        let w = walls.run(n)?;
+        let c = cell.run(n)?;
+        let per_grain = |t: f64, sim: &Simulation| t / sim.grains().len() as f64;
+        ratios.push(per_grain(c, &cell.sim) / per_grain(w, &walls.sim));
+    }
+    let (walls, periodic) = (
+        walls.report(Boundary::Walls),
+        cell.report(Boundary::Periodic),
+    );
+    Ok(Comparison {
+        ratio: periodic.ns_per_grain_step / walls.ns_per_grain_step,
+        median_slice_ratio: crate::stats::median(&ratios),
+        walls,
+        periodic,
+        slices,
     })
+}
+
+/// A benchmark scene after its warm-up, and the wall-clock seconds and
+/// steps timed on it so far.
+struct Timed {
+    sim: Simulation,
+    rebuilds0: u64,
+    timers0: crate::sim::StageTimers,
+    wall_s: f64,
+    steps: u64,
+}
+
+impl Timed {
+    fn new(
+        packing: &Path,
+        warmup: u64,
+        threads: usize,
+        boundary: Boundary,
+    ) -> Result<Timed, BenchError> {
+        Timed::start(Simulation::new(scene(packing, threads, boundary)?)?, warmup)
+    }
+
+    fn start(mut sim: Simulation, warmup: u64) -> Result<Timed, BenchError> {
+        sim.run(warmup)?;
+        Ok(Timed {
+            rebuilds0: sim.rebuilds(),
+            timers0: sim.timers(),
+            sim,
+            wall_s: 0.0,
+            steps: 0,
+        })
+    }
+
+    /// Times `steps` more steps; returns their wall-clock seconds.
+    fn run(&mut self, steps: u64) -> Result<f64, SimError> {
+        let t0 = Instant::now();
+        self.sim.run(steps)?;
+        let t = t0.elapsed().as_secs_f64();
+        self.wall_s += t;
+        self.steps += steps;
+        Ok(t)
+    }
+
+    fn report(&self, boundary: Boundary) -> BenchReport {
+        let (sim, steps, wall_s) = (&self.sim, self.steps, self.wall_s);
+        let contacts = sim.contacts().active_pairs();
+        let (disks, grains) = (sim.disks().len(), sim.grains().len());
+        let ns = wall_s * 1e9 / steps as f64;
+        let (t1, per) = (sim.timers(), 1e9 / (steps as f64 * disks as f64));
+        let t0 = &self.timers0;
+        let stage = |a: std::time::Duration, b: std::time::Duration| (a - b).as_secs_f64() * per;
+        BenchReport {
+            steps,
+            wall_s,
+            ns_per_particle_step: ns / disks as f64,
+            ns_per_grain_step: ns / grains as f64,
+            contacts,
+            contacts_per_s: contacts as f64 * steps as f64 / wall_s,
+            threads: sim.params().threads,
+            parallel_blocks: sim.contacts().blocks(),
+            disks,
+            grains,
+            rebuilds: sim.rebuilds() - self.rebuilds0,
+            heap_bytes_per_disk: sim.heap_bytes() as f64 / disks as f64,
+            candidate_pairs: sim.contacts().pairs.len(),
+            stage_ns_per_particle_step: StageNs {
+                update_neighbors: stage(t1.update_neighbors, t0.update_neighbors),
+                compute_contacts: stage(t1.compute_contacts, t0.compute_contacts),
+                apply_controllers: stage(t1.apply_controllers, t0.apply_controllers),
+                integrate: stage(t1.integrate, t0.integrate),
+                measure: stage(t1.measure, t0.measure),
+            },
+            boundary,
+        }
+    }
 }
 
 /// Why a benchmark did not finish.

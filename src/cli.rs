@@ -62,10 +62,17 @@ pub enum Command {
         /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
-        /// The same grains in a periodic cell of the packing's box (no
-        /// walls, no gravity) instead of between its walls.
+        /// Time the same grains between the walls and in a periodic cell,
+        /// both without gravity and at rest, in 20 alternating slices of
+        /// the steps (so both see the same machine); prints both and the
+        /// ratio of their ns per grain-step.
         #[arg(long)]
         periodic: bool,
+        /// With `--periodic`: the packing the cell is built on (its box
+        /// the cell), e.g. the same grains consolidated in a cell. Default:
+        /// `--packing`.
+        #[arg(long, requires = "periodic")]
+        cell_packing: Option<PathBuf>,
     },
     /// Run a preset headless: prepare and consolidate the sample, write the
     /// history, summary, final state and figures into `--out`.

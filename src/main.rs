@@ -34,7 +34,15 @@ fn main() -> ExitCode {
             threads,
             json,
             periodic,
-        } => commands::bench::bench(&packing, steps, warmup, threads as usize, json, periodic),
+            cell_packing,
+        } => commands::bench::bench(
+            &packing,
+            steps,
+            warmup,
+            threads as usize,
+            json,
+            periodic.then(|| cell_packing.unwrap_or_else(|| packing.clone())),
+        ),
         cli::Command::Sweep(a) => commands::sweep::sweep(a),
         cli::Command::Shapes { library, action } => {
             commands::shapes::shapes(library.as_deref(), action)

@@ -194,6 +194,44 @@ fn bench_json_has_the_documented_keys() {
     // loaded, horizontal ones touch within round-off.
     let c = v["contacts"].as_u64().unwrap();
     assert!((90..=180).contains(&c), "contacts {c}");
+
+    // --periodic times the walled scene and the cell on the same grains in
+    // alternating slices, the same steps each, and gives their ratio.
+    let out = Command::new(env!("CARGO_BIN_EXE_grainlab"))
+        .args([
+            "bench",
+            "--steps",
+            "50",
+            "--json",
+            "--periodic",
+            "--packing",
+        ])
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["walls"]["boundary"], "walls", "{v}");
+    assert_eq!(v["periodic"]["boundary"], "periodic", "{v}");
+    assert_eq!(
+        (
+            v["walls"]["steps"].as_u64(),
+            v["periodic"]["steps"].as_u64()
+        ),
+        (Some(50), Some(50))
+    );
+    assert_eq!(v["slices"], 20, "{v}");
+    let (w, c) = (
+        v["walls"]["ns_per_grain_step"].as_f64().unwrap(),
+        v["periodic"]["ns_per_grain_step"].as_f64().unwrap(),
+    );
+    let ratio = v["ratio"].as_f64().unwrap();
+    assert!((ratio - c / w).abs() < 1e-9 * ratio, "{v}");
+    assert!(v["median_slice_ratio"].as_f64().unwrap() > 0.0, "{v}");
 }
 
 /// The shipped packings are in the binary: a `packings/NAME.csv` that is

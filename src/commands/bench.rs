@@ -1,8 +1,13 @@
-//! `grainlab bench`: the engine on a packing file in the reference scene.
+//! `grainlab bench`: the engine on a packing file in the reference scene,
+//! or that scene against the same grains in a periodic cell.
 
 use super::Fail;
-use grainlab::bench;
-use std::path::Path;
+use grainlab::bench::{self, BenchError, BenchReport};
+use grainlab::protocol::recipe::Boundary;
+use std::path::{Path, PathBuf};
+
+/// Alternating slices of a `--periodic` comparison.
+const SLICES: u64 = 20;
 
 /// `grainlab bench`.
 pub fn bench(
@@ -11,38 +16,57 @@ pub fn bench(
     warmup: u64,
     threads: usize,
     json: bool,
-    periodic: bool,
+    periodic: Option<PathBuf>,
 ) -> Result<(), Fail> {
-    let boundary = if periodic {
-        grainlab::protocol::recipe::Boundary::Periodic
-    } else {
-        grainlab::protocol::recipe::Boundary::Walls
+    let fail = |e: BenchError| match e {
+        BenchError::Input(e) => Fail::Input(e.to_string()),
+        BenchError::Sim(e) => Fail::Run(e.to_string()),
     };
-    let r = bench::run(packing, steps, warmup, threads, boundary).map_err(|e| match e {
-        bench::BenchError::Input(e) => Fail::Input(e.to_string()),
-        bench::BenchError::Sim(e) => Fail::Run(e.to_string()),
-    })?;
+    if let Some(cell_packing) = periodic {
+        let c =
+            bench::compare(packing, &cell_packing, steps, warmup, threads, SLICES).map_err(fail)?;
+        if json {
+            println!("{}", serde_json::to_string(&c).expect("report serialises"));
+        } else {
+            println!("{}\n", text(&c.walls));
+            println!("{}\n", text(&c.periodic));
+            println!(
+                "periodic / walls, ns per grain-step: {:.3} over all steps, median {:.3} \
+                 over {} alternating slices",
+                c.ratio, c.median_slice_ratio, c.slices
+            );
+        }
+        return Ok(());
+    }
+    let r = bench::run(packing, steps, warmup, threads, Boundary::Walls).map_err(fail)?;
     if json {
         println!("{}", serde_json::to_string(&r).expect("report serialises"));
     } else {
-        println!(
-            "{} disks in {} grains{}; threads: {}, parallel blocks: {}; {} steps in {:.3} s\n\
-             {:.1} ns per particle-step, {:.1} ns per grain-step\n\
-             {} contacts, {:.3e} contacts per second, {} neighbour rebuilds, {:.0} heap bytes per disk",
-            r.disks,
-            r.grains,
-            if periodic { " in a periodic cell" } else { "" },
-            r.threads,
-            r.parallel_blocks,
-            r.steps,
-            r.wall_s,
-            r.ns_per_particle_step,
-            r.ns_per_grain_step,
-            r.contacts,
-            r.contacts_per_s,
-            r.rebuilds,
-            r.heap_bytes_per_disk
-        );
+        println!("{}", text(&r));
     }
     Ok(())
+}
+
+fn text(r: &BenchReport) -> String {
+    format!(
+        "{} disks in {} grains{}; threads: {}, parallel blocks: {}; {} steps in {:.3} s\n\
+         {:.1} ns per particle-step, {:.1} ns per grain-step\n\
+         {} contacts, {:.3e} contacts per second, {} neighbour rebuilds, {:.0} heap bytes per disk",
+        r.disks,
+        r.grains,
+        match r.boundary {
+            Boundary::Periodic => " in a periodic cell",
+            Boundary::Walls => " between walls",
+        },
+        r.threads,
+        r.parallel_blocks,
+        r.steps,
+        r.wall_s,
+        r.ns_per_particle_step,
+        r.ns_per_grain_step,
+        r.contacts,
+        r.contacts_per_s,
+        r.rebuilds,
+        r.heap_bytes_per_disk
+    )
 }
