@@ -4,7 +4,8 @@
 //! frictionless walls with the same `k_n`, `dt = 1.8249e-7 s`, Verlet skin
 //! 4e-5 m — the scene the LAMMPS and YADE figures there were measured on.
 //! With [`Boundary::Periodic`] the same grains fill a periodic cell of the
-//! packing's box instead (no walls, no gravity), to compare the two.
+//! packing's box instead (no walls, no gravity); [`compare`] times the two
+//! in alternating slices.
 
 use crate::error::{InputError, SimError};
 use crate::io::Packing;
