@@ -200,23 +200,28 @@ fn a_shared_preparation_gives_the_numbers_of_a_separate_run() {
         "circles_compaction_csr0.050_seed3",
         "circles_compaction_csr0.300_seed3",
     ] {
-        let job = out.join(key);
-        let alone = d.join(format!("alone_{key}"));
-        grainlab(&[
-            "run",
-            job.join("preset.toml").to_str().unwrap(),
-            "--out",
-            alone.to_str().unwrap(),
-            "--quiet",
-        ]);
-        for f in ["history.csv", "final_packing.csv"] {
-            let a = std::fs::read_to_string(job.join(f)).unwrap();
-            let b = std::fs::read_to_string(alone.join(f)).unwrap();
-            assert!(
-                a == b,
-                "{key}/{f}: the sweep's branch of the shared sample differs from a separate run"
-            );
-        }
+        same_as_a_separate_run(&out.join(key), &d.join(format!("alone_{key}")));
+    }
+}
+
+/// Runs the preset of the sweep job in `job` on its own into `alone` and
+/// asserts that its history and final packing are the job's, bit for bit.
+fn same_as_a_separate_run(job: &Path, alone: &Path) {
+    grainlab(&[
+        "run",
+        job.join("preset.toml").to_str().unwrap(),
+        "--out",
+        alone.to_str().unwrap(),
+        "--quiet",
+    ]);
+    for f in ["history.csv", "final_packing.csv"] {
+        let a = std::fs::read_to_string(job.join(f)).unwrap();
+        let b = std::fs::read_to_string(alone.join(f)).unwrap();
+        assert!(
+            a == b,
+            "{}/{f}: the sweep's job differs from a separate run of its preset",
+            job.display()
+        );
     }
 }
 
@@ -393,22 +398,7 @@ fn a_periodic_sweep_runs_its_jobs_in_cells() {
         serde_json::from_str(&std::fs::read_to_string(job.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["boundary"], "periodic", "{summary}");
     assert!(summary["cell"].is_object(), "{summary}");
-    let alone = d.join("alone");
-    grainlab(&[
-        "run",
-        job.join("preset.toml").to_str().unwrap(),
-        "--out",
-        alone.to_str().unwrap(),
-        "--quiet",
-    ]);
-    for f in ["history.csv", "final_packing.csv"] {
-        let a = std::fs::read_to_string(job.join(f)).unwrap();
-        let b = std::fs::read_to_string(alone.join(f)).unwrap();
-        assert!(
-            a == b,
-            "{key}/{f}: the periodic sweep's job differs from a separate run"
-        );
-    }
+    same_as_a_separate_run(&job, &d.join("alone"));
 
     std::fs::write(&sweep, text.replace("[\"compaction\"]", "[\"pluviation\"]")).unwrap();
     let run = Command::new(env!("CARGO_BIN_EXE_grainlab"))
