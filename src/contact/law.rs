@@ -11,7 +11,7 @@
 //! Each step it is incremented by `k_s·Δu_t` and capped at `μ·max(F_n, 0)`.
 
 use crate::contact::{Pair, PairForce};
-use crate::math::{Real, Vec2};
+use crate::math::{Mat2, Real, Vec2};
 use crate::model::DiskKin;
 
 /// The constants of the law for one step.
@@ -55,6 +55,23 @@ pub fn disk_disk(
     delta: Real,
     law: &LawParams,
 ) -> PairForce {
+    disk_image(pair, a, b, None, n, delta, law)
+}
+
+/// [`disk_disk`] with `b` met through a periodic image that moves at
+/// `L·s` relative to `b` itself (`image` = `(L, s)`, the cell's velocity
+/// gradient and the image's lattice shift), computed only when the pair
+/// touches.
+#[inline(always)]
+pub fn disk_image(
+    pair: &mut Pair,
+    a: &DiskKin,
+    b: &DiskKin,
+    image: Option<(&Mat2, Vec2)>,
+    n: Vec2,
+    delta: Real,
+    law: &LawParams,
+) -> PairForce {
     if delta <= 0.0 {
         pair.hist = 0.0;
         return PairForce::default();
@@ -63,7 +80,11 @@ pub fn disk_disk(
     // Arms from each disk centre to the contact point.
     let ri = a.r - 0.5 * delta;
     let rj = b.r - 0.5 * delta;
-    let (dvx, dvy) = (b.v.x - a.v.x, b.v.y - a.v.y);
+    let vb = match image {
+        Some((l, s)) => b.v + l * s,
+        None => b.v,
+    };
+    let (dvx, dvy) = (vb.x - a.v.x, vb.y - a.v.y);
     // Relative velocity of b's surface point w.r.t. a's at the contact,
     // normal and tangential (t = (−n_y, n_x)); ω × (r·n) = r·ω·t.
     let vn = dvx * nx + dvy * ny;
