@@ -45,23 +45,10 @@ pub fn coulomb_shear(hist: Real, vt: Real, ks: Real, dt: Real, cap: Real) -> Rea
 /// Evaluates one disk–disk candidate pair, given its unit normal `n` (from
 /// `a` to `b`) and overlap `delta` (≤ 0 when apart). Updates its shear
 /// history (the torques follow from it by [`arm_torques`]) and returns the
-/// force on disk `i`. Pairs that do not overlap lose their history.
-#[inline(always)]
-pub fn disk_disk(
-    pair: &mut Pair,
-    a: &DiskKin,
-    b: &DiskKin,
-    n: Vec2,
-    delta: Real,
-    law: &LawParams,
-) -> PairForce {
-    disk_image(pair, a, b, None, n, delta, law)
-}
-
-/// [`disk_disk`] with `b` met through a periodic image that moves at
-/// `L·s` relative to `b` itself (`image` = `(L, s)`, the cell's velocity
-/// gradient and the image's lattice shift), computed only when the pair
-/// touches.
+/// force on disk `i`. Pairs that do not overlap lose their history. In a
+/// periodic cell `b` is met through an image that moves at `image =
+/// (L, s)` relative to `b` itself (the cell's velocity gradient and the
+/// image's lattice shift), computed only when the pair touches.
 #[inline(always)]
 pub fn disk_image(
     pair: &mut Pair,
