@@ -135,6 +135,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "sweep_periodic_large",
         include_str!("../../presets/sweep_periodic_large.toml"),
     ),
+    (
+        "sweep_periodic_low",
+        include_str!("../../presets/sweep_periodic_low.toml"),
+    ),
 ];
 
 impl SweepSpec {
