@@ -178,7 +178,7 @@ pub struct SweepArgs {
     /// `merge`.
     #[command(subcommand)]
     pub merge: Option<SweepCommand>,
-    /// The sweep file, or a shipped sweep by name (sweep_quick, sweep_paper, sweep_paper_cycles, sweep_periodic, sweep_periodic_large, sweep_periodic_low).
+    /// The sweep file, or a shipped sweep by name (`presets/sweep_*.toml`; an unknown name lists them).
     pub file: Option<PathBuf>,
     /// Output directory: one directory per job, plus csr_n.csv and figures.
     #[arg(long)]
