@@ -1,0 +1,23 @@
+"""Reads `VARIANT <bench --periodic --json>` lines from
+benches/periodic_parts.sh and prints each round (ratio of ns per
+grain-step, and of the contact and integrator stages) and each variant's
+median ratio over the rounds."""
+import json, statistics, sys
+
+rows = []
+for line in sys.stdin:
+    if line.strip():
+        name, report = line.split(" ", 1)
+        rows.append((name, json.loads(report)))
+ratios = {}
+for name, r in rows:
+    w = r["walls"]["stage_ns_per_particle_step"]
+    c = r["periodic"]["stage_ns_per_particle_step"]
+    ratios.setdefault(name, []).append(r["ratio"])
+    print(f"{name:17} {r['ratio']:.3f} (median slice {r['median_slice_ratio']:.3f}); "
+          f"contacts {w['compute_contacts']:.1f} -> {c['compute_contacts']:.1f}, "
+          f"integrate {w['integrate']:.1f} -> {c['integrate']:.1f} ns per disk-step")
+print()
+for name, rs in ratios.items():
+    print(f"{name:17} periodic / walls: median {statistics.median(rs):.3f} "
+          f"(range {min(rs):.3f}-{max(rs):.3f}) over {len(rs)} rounds")
