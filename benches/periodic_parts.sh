@@ -13,14 +13,14 @@
 # both. Then ROUNDS rounds, the four binaries in turn each round, of
 # `grainlab bench --periodic` on the two jammed packings of
 # benches/periodic_speed.sh (made first if missing), and prints every
-# round and the median ratio of each binary.
+# round and each binary's medians (whole step, contact stage, integrator).
 # usage: benches/periodic_parts.sh [ROUNDS] [STEPS]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 rounds=${1:-5}; steps=${2:-1000}
 base=$here/target/bench/periodic_parts
 work=$here/target/bench/jammed_settled_20000
-[ -f "$work/cell/final_packing.csv" ] || "$here/benches/periodic_speed.sh" 1 100 >/dev/null
+[ -f "$work/cell/final_packing.csv" ] || "$here/benches/periodic_speed.sh" 0
 rev=$(git -C "$here" rev-parse --short=12 HEAD)
 declare -A patches=(
   [head]=""

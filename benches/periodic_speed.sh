@@ -9,6 +9,7 @@
 # (no gravity, boundaries at rest) in 20 alternating slices of STEPS
 # steps, so that both see the same machine. Prints each round and the
 # median of the rounds' ratios of ns per grain-step.
+# ROUNDS = 0 only makes the two packings.
 # usage: benches/periodic_speed.sh [ROUNDS] [STEPS] [PACKING.csv]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -53,6 +54,7 @@ TOML
 }
 jam walls walls "$packing"
 jam cell periodic "$work/walls/final_packing.csv"
+[ "$rounds" -gt 0 ] || exit 0
 for r in $(seq "$rounds"); do
   "$bin" bench --packing "$work/walls/final_packing.csv" --steps "$steps" --json --periodic \
     --cell-packing "$work/cell/final_packing.csv"
