@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates every figure the README shows, as PNG, into figures/:
+# Regenerates every figure the README and docs/ show, as PNG, into figures/:
 #   figures/teaching/   the default preset (teaching_liquefaction, seed 1):
 #                       stress path, R_u and gamma against N, the sample
 #   figures/fig9/       the paper's Fig. 9 pair (benches/fig9.sh, 5 seeds)

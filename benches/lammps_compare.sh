@@ -1,15 +1,14 @@
 #!/usr/bin/env bash
 # Runs LAMMPS and grainlab on the same packings, interleaved, in the scene of
-# shared/data/README.md, and prints the median of the per-round ratios (the
+# docs/performance.md ("The benchmark scene"), and prints the median of the per-round ratios (the
 # machines are shared and noisy: compare in one run, as ratios).
 # Needs Debian's `lammps` (apt-get install lammps) and python3.
 # usage: benches/lammps_compare.sh [STEPS] [ROUNDS] [PACKING.csv ...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 steps=${1:-2000}; rounds=${2:-3}; shift 2 || shift $# || true
-data=${DATA:-$here/../shared/data}
 packings=("$@")
-[ ${#packings[@]} -gt 0 ] || packings=("$data/settled_2000.csv" "$data/settled_20000.csv" "$data/settled_clump_2000.csv")
+[ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/presets/packings/settled_clump_2000.csv")
 command -v lmp >/dev/null || { echo "needs LAMMPS: apt-get install lammps" >&2; exit 1; }
 bin=$here/target/release/grainlab
 (cd "$here" && cargo build --release --quiet)

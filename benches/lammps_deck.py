@@ -1,4 +1,4 @@
-"""Writes the LAMMPS deck of presets/lammps_deck.toml for a packing (SPEC §8):
+"""Writes the LAMMPS deck of presets/lammps_deck.toml for a packing (docs/physics.md §8):
 no gravity, 2,000 steps at rest, then four frictionless granular walls moving
 inward at strain rate RATE until the area strain reaches EV. Prints p (from
 the pair virial over the walls' current area) and the area strain every 1000

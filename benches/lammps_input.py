@@ -1,5 +1,5 @@
-"""Writes a LAMMPS data file and input script for a packing (SPEC §8) in the
-benchmark scene of shared/data/README.md. usage: lammps_input.py CSV OUT STEPS
+"""Writes a LAMMPS data file and input script for a packing (docs/physics.md §8) in the
+benchmark scene of docs/performance.md. usage: lammps_input.py CSV OUT STEPS
 (`read_packing` and `write_data` are shared with lammps_deck.py.)"""
 import csv, math, os, sys
 

@@ -14,7 +14,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 rounds=${1:-5}; steps=${2:-2000}
-packing=$(realpath "${3:-$here/../shared/data/settled_20000.csv}")
+packing=$(realpath "${3:-$here/benches/packings/settled_20000.csv}")
 (cd "$here" && cargo build --release --quiet)
 bin=${GRAINLAB:-$here/target/release/grainlab}
 work=$here/target/bench/jammed_$(basename "$packing" .csv)

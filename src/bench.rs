@@ -1,4 +1,4 @@
-//! The throughput benchmark of `shared/data/README.md`: a settled packing
+//! The throughput benchmark of docs/performance.md ("The benchmark scene"): a settled packing
 //! between four walls under gravity, linear contacts `k_n = k_s = 1e8 N/m`,
 //! `μ = 0.25`, mass-weighted normal damping `γ_n = 333,942 s⁻¹`,
 //! frictionless walls with the same `k_n`, `dt = 1.8249e-7 s`, Verlet skin

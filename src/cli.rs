@@ -44,8 +44,8 @@ pub enum Command {
         #[arg(long)]
         library: Option<PathBuf>,
     },
-    /// Time the engine on a packing file (SPEC §8), in the scene of
-    /// shared/data/README.md, to compare with LAMMPS and YADE.
+    /// Time the engine on a packing file (docs/physics.md §8), in the scene of
+    /// docs/performance.md, to compare with LAMMPS and YADE.
     Bench {
         /// Packing CSV (`x,y,r[,grain]`) with its `.box` sidecar.
         #[arg(long)]
@@ -222,6 +222,10 @@ pub struct UiArgs {
     /// Show force chains from the start.
     #[arg(long)]
     pub chains: bool,
+    /// Open paused on the first frame (space starts the physics; a preset
+    /// consolidated by hand always opens paused).
+    #[arg(long)]
+    pub paused: bool,
     /// Shape library directory.
     #[arg(long)]
     pub library: Option<PathBuf>,

@@ -67,3 +67,26 @@ pub mod nan_as_null {
         Ok(Option::<Real>::deserialize(d)?.unwrap_or(Real::NAN))
     }
 }
+
+/// Serde for a count that is whole for some uses and not for others (the
+/// `cycles` of a stage result: unload/reload cycles of compaction, load
+/// cycles N of cyclic shear): a whole value is written as an integer, any
+/// other as a float; both read back.
+pub mod whole_as_integer {
+    use super::Real;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Writes `3.0` as `3`, `6.95` as `6.95`.
+    pub fn serialize<S: Serializer>(v: &Real, s: S) -> Result<S::Ok, S::Error> {
+        if v.fract() == 0.0 && v.abs() < 9.0e15 {
+            s.serialize_i64(*v as i64)
+        } else {
+            s.serialize_f64(*v)
+        }
+    }
+
+    /// Reads an integer or a float.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Real, D::Error> {
+        Real::deserialize(d)
+    }
+}

@@ -1,5 +1,5 @@
 //! Every tunable of the engine in one `Copy` struct. Each field states its
-//! default (SPEC §1), its SI unit, and what goes wrong when it is too big or
+//! default (docs/physics.md §1), its SI unit, and what goes wrong when it is too big or
 //! too small. Parameters are validated once, when a simulation is built.
 
 use crate::error::InputError;
@@ -61,7 +61,7 @@ pub enum TimeStep {
     Fixed(Real),
 }
 
-/// Which bound on the critical time step (SPEC §1).
+/// Which bound on the critical time step (docs/physics.md §1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DtMode {
@@ -73,7 +73,7 @@ pub enum DtMode {
     Disk,
 }
 
-/// All engine parameters. `Params::default()` gives SPEC §1.
+/// All engine parameters. `Params::default()` gives docs/physics.md §1.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Params {
     /// Grain density (kg/m³). Default 2650 (quartz).

@@ -1,4 +1,4 @@
-//! The critical time step (SPEC §1, the paper's Eq. 2 as the paper corrects
+//! The critical time step (docs/physics.md §1, the paper's Eq. 2 as the paper corrects
 //! it). Per clump: `tc = min(sqrt(m/K_t), sqrt(I/K_r))` with `K_t` the sum of
 //! `k_n + k_s` over the grain's contacts (`k_wall` for a wall contact; one
 //! `k_n` when it has none) and `K_r = Σ k_s·|r_c|² + k_n·(r_c × n)²` over

@@ -1,4 +1,4 @@
-//! Contract: clump mass properties (SPEC §1).
+//! Contract: clump mass properties (docs/physics.md §1).
 //! * `exact`: the union area of two overlapping disks equals the analytic
 //!   lens formula (within 1e-4 — we reach round-off); centroid and polar
 //!   inertia match an independent fine integration, for two collinear disks

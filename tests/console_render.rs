@@ -63,8 +63,13 @@ fn app(color: bool) -> App {
     for k in 0..400 {
         let t = k as f64 / 100.0 * std::f64::consts::PI;
         let p = 40e3 - 25e3 * k as f64 / 400.0;
-        app.path
-            .push([p, 6.4e3 * t.sin(), 1.0 - p / 40e3, 0.001 * k as f64 / 40.0]);
+        app.path.push([
+            p,
+            6.4e3 * t.sin(),
+            1.0 - p / 40e3,
+            0.001 * k as f64 / 40.0,
+            0.25 - 1e-7 * p,
+        ]);
     }
     for (kind, text) in [
         (
@@ -108,8 +113,11 @@ fn app(color: bool) -> App {
         r_u: 0.625,
         gamma: -0.0123,
         cycle: 2.0,
-        csr: 0.16,
+        csr: Some(0.16),
         pending_csr: Some(0.17),
+        pace: None,
+        running_to: None,
+        has_box: true,
         p0: 40e3,
         ru_limit: 0.9,
         strain_limit: 0.15,
@@ -171,6 +179,17 @@ fn each_panel() {
             f,
             f.area(),
             &a,
+            &theme
+        ))
+    );
+    let mut ep = a.clone();
+    ep.show_e_p = true;
+    insta::assert_snapshot!(
+        "panel_e_p",
+        panel(60, 18, &|f| ui::stress_path::render(
+            f,
+            f.area(),
+            &ep,
             &theme
         ))
     );
@@ -469,4 +488,36 @@ fn a_grain_across_the_cell_side_is_drawn_on_both_sides() {
         dots(&across, left) > 0,
         "the part wrapped round to the left side"
     );
+}
+
+/// A run with no cyclic test shows no CSR, N or ±τcyc; a pluviated sample
+/// without its box shows no void ratio; slow motion shows its pace.
+#[test]
+fn no_csr_without_a_cyclic_test_and_no_e_without_a_box() {
+    let mut a = app(true);
+    a.status.csr = None;
+    a.status.pending_csr = None;
+    a.status.cycling = false;
+    a.status.has_box = false;
+    a.status.stage = "pluviate".into();
+    a.status.plan = "falling".into();
+    a.status.pace = Some(1e-4);
+    let theme = ui::theme::Theme::new(true);
+    let panel = |f: &dyn Fn(&mut ratatui::Frame)| {
+        let mut t = Terminal::new(TestBackend::new(60, 10)).unwrap();
+        t.draw(|fr| f(fr)).unwrap();
+        text(&t)
+    };
+    let status = panel(&|f| ui::status::render(f, f.area(), &a, &theme));
+    assert!(
+        !status.contains("CSR") && !status.contains("N "),
+        "{status}"
+    );
+    assert!(
+        status.contains("e –") && status.contains("e_in –"),
+        "{status}"
+    );
+    assert!(status.contains("pace 1e-4×"), "the pace is shown: {status}");
+    let path = panel(&|f| ui::stress_path::render(f, f.area(), &a, &theme));
+    assert!(!path.contains("τcyc"), "{path}");
 }

@@ -143,8 +143,11 @@ fn teaching_opens_paused_and_says_what_comes_next() {
     assert!(s.contains("step 0 "), "nothing ran while paused:\n{s}");
     t.keys(&["Space"]);
     t.wait_for("WAITING");
-    // The plan line can reach the screen a frame after the pause: wait for
-    // it rather than read the first waiting frame.
+    // The first increment waits for i too. The plan line can reach the
+    // screen a frame after the pause: wait for it rather than read the
+    // first waiting frame.
+    t.wait_for("first increment: servo walls to 10 kPa");
+    t.keys(&["i"]);
     t.wait_for("next increment: servo walls from 10 to 20 kPa");
     let s = t.wait_for("(press i)");
     let before = step_on(&s);
@@ -163,6 +166,30 @@ fn teaching_opens_paused_and_says_what_comes_next() {
     // i goes on to the next increment, and the console waits again there.
     t.keys(&["i"]);
     t.wait_for("next increment: servo walls from 20 to 30 kPa");
+    t.keys(&["q"]);
+    assert_eq!(wait_file(&dir.path().join("exit")).trim(), "0");
+}
+
+#[test]
+fn paused_opens_on_the_first_frame_and_runs_to_a_reversal() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = start_at(
+        "paused",
+        dir.path(),
+        "",
+        "ui teaching_liquefaction --paused",
+        (80, 24),
+    );
+    let s = t.wait_for("PAUSED");
+    assert!(s.contains("step 0 "), "nothing ran while paused:\n{s}");
+    assert!(s.contains("stage 1/7"), "{s}");
+    std::thread::sleep(Duration::from_millis(500));
+    let s = t.screen();
+    assert!(s.contains("step 0 "), "still the first frame:\n{s}");
+    t.keys(&["r"]);
+    t.wait_for("paused at reversal 1");
+    let s = t.wait_for("PAUSED");
+    assert!(s.contains("N 0.50"), "at the first reversal:\n{s}");
     t.keys(&["q"]);
     assert_eq!(wait_file(&dir.path().join("exit")).trim(), "0");
 }

@@ -1,6 +1,8 @@
-//! Contract: undrained cyclic pure shear (SPEC §6).
+//! Contract: undrained cyclic pure shear (docs/physics.md §6).
 //! * The area stays at A0 (|ΔA/A0| < 1e-6 at every recorded row); the shear
-//!   stress reaches ±τ_cyc and reverses there; N counts half cycles.
+//!   stress reaches ±τ_cyc and reverses there; N counts half cycles at
+//!   the reversals and runs continuously between them; N at liquefaction
+//!   is one number in the result, the stage result and the history.
 //! * In the elastic limit (very small CSR, very high friction) R_u stays
 //!   near 0 and p' near p0'.
 //! * A CSR beyond the sample's strength ends by the strain criterion within
@@ -68,7 +70,7 @@ fn constant_area_reversals_at_tau_cyc_and_half_cycles() {
         let tau = 0.05 * 40e3;
         let peaks: Vec<f64> = rows
             .windows(2)
-            .filter(|w| w[1].cycle > w[0].cycle)
+            .filter(|w| w[1].cycle > w[0].cycle && (2.0 * w[1].cycle).fract() == 0.0)
             .map(|w| w[1].q)
             .collect();
         assert_eq!(peaks.len(), 4, "four reversals in two cycles");
@@ -107,6 +109,30 @@ fn csr_beyond_strength_ends_by_strain() {
     println!("CSR 1.5: {:?} after {} cycles", l.criterion, l.cycles);
     assert_eq!(l.criterion, Criterion::Strain);
     assert!(l.cycles <= 1.0);
+    // One N: continuous (not a half), and the same in the stage result and
+    // the history's last row.
+    assert!(
+        (2.0 * l.cycles).fract() != 0.0,
+        "N = {} is continuous",
+        l.cycles
+    );
+    let stage = r.results().iter().find(|s| s.stage == "cyclic").unwrap();
+    assert_eq!(stage.cycles, l.cycles, "the stage result's N");
+    let last = r
+        .history()
+        .iter()
+        .rev()
+        .find(|h| h.stage == "cyclic")
+        .unwrap();
+    assert_eq!(last.cycle, l.cycles, "the history's N");
+    // N never runs backwards.
+    let rows: Vec<f64> = r
+        .history()
+        .iter()
+        .filter(|h| h.stage == "cyclic")
+        .map(|h| h.cycle)
+        .collect();
+    assert!(rows.windows(2).all(|w| w[1] >= w[0]), "{rows:?}");
 }
 
 #[test]

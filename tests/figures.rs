@@ -78,7 +78,7 @@ fn stress_path_and_ru_gamma_have_units_and_legends() {
             "p0' = 40 kPa",
         ],
     );
-    let rg = figures::ru_gamma(&rows, "a test — R_u and shear strain", 40e3, 0.9, 0.15).unwrap();
+    let rg = figures::ru_gamma(&rows, "a test — R_u and shear strain", 0.9, 0.15).unwrap();
     check(
         &rg,
         &[

@@ -5,7 +5,7 @@
 //! and every error must name the file.
 //!
 //! Cases per parser: 256 by default; `PROPTEST_CASES=N` for longer runs
-//! (the README gives the length of the last long run).
+//! (docs/validation/analytic.md gives the length of the last long run).
 
 use grainlab::io::checkpoint_file;
 use grainlab::io::outline_csv;

@@ -198,7 +198,7 @@ fn pause_step_csr_and_cycling() {
     wait(&h, &mut app, "a hundred steps", |a| a.status.steps == 101);
     h.send(Command::AdjustCsr(0.01));
     wait(&h, &mut app, "the CSR change", |a| {
-        (a.status.csr - 0.11).abs() < 1e-12
+        (a.status.csr.unwrap() - 0.11).abs() < 1e-12
     });
     assert!(
         app.status.pending_csr.is_none(),
@@ -219,7 +219,7 @@ fn pause_step_csr_and_cycling() {
     step_until(&h, &mut app, "cycling", |a| a.status.cycling);
     assert!(app.chains.is_none(), "chains off: none sent");
     assert!(
-        (app.status.csr - 0.11).abs() < 1e-12,
+        (app.status.csr.unwrap() - 0.11).abs() < 1e-12,
         "cycling starts at the new CSR"
     );
     h.send(Command::AdjustCsr(0.01));
@@ -228,7 +228,7 @@ fn pause_step_csr_and_cycling() {
     });
     assert!((app.status.pending_csr.unwrap() - 0.12).abs() < 1e-12);
     assert!(
-        (app.status.csr - 0.11).abs() < 1e-12,
+        (app.status.csr.unwrap() - 0.11).abs() < 1e-12,
         "not before the reversal"
     );
     step_until(&h, &mut app, "the change at a reversal", |a| {
@@ -242,6 +242,17 @@ fn pause_step_csr_and_cycling() {
     assert!(
         app.log.iter().any(|e| e.kind == EventKind::Liquefaction),
         "how cycling ended is logged"
+    );
+    // After the test the status shows the CSR that ran, not the preset's.
+    assert!(
+        (app.status.csr.unwrap() - 0.12).abs() < 1e-12,
+        "the CSR that ran: {:?}",
+        app.status.csr
+    );
+    assert!(
+        !app.status.plan.contains("(u)"),
+        "a cycled sample is not offered cycling: {}",
+        app.status.plan
     );
     assert!(
         app.path.len() > 10,
@@ -291,13 +302,32 @@ fn consolidation_by_hand_waits_for_each_increment() {
         app.status.plan
     );
     h.send(Command::TogglePause);
-    wait(&h, &mut app, "the first increment held", |a| {
+    // The first increment waits for i too, nothing loaded yet.
+    wait(&h, &mut app, "the first increment waiting", |a| {
         a.status.phase == Phase::WaitingForIncrement
     });
     assert!(
-        app.status.plan.contains("from 20 to 40 kPa"),
-        "the next increment is said: {}",
+        app.status
+            .plan
+            .contains("first increment: servo walls to 20 kPa of 40"),
+        "the first increment is said: {}",
         app.status.plan
+    );
+    assert_eq!(app.status.p0, 0.0, "not consolidated");
+    let steps = app.status.steps;
+    std::thread::sleep(Duration::from_millis(300));
+    while let Some(s) = h.snapshots.try_recv().unwrap() {
+        app.absorb(s);
+    }
+    assert_eq!(app.status.steps, steps, "waiting for i means not stepping");
+    h.send(Command::NextIncrement);
+    wait(&h, &mut app, "the first increment held", |a| {
+        a.status.phase == Phase::WaitingForIncrement && a.status.plan.contains("from 20 to 40 kPa")
+    });
+    assert!(
+        (app.status.p - 20e3).abs() < 0.02 * 20e3,
+        "held at 20 kPa: {}",
+        app.status.p
     );
     let steps = app.status.steps;
     std::thread::sleep(Duration::from_millis(300));
@@ -369,8 +399,9 @@ fn new_sample_material_and_save() {
     let back = Preset::read(&saved[0].join("preset.toml")).unwrap();
     assert_eq!(back.sample.material, "glass_beads");
     assert!(
-        back.name.starts_with("glass_beads, pluviation, CSR ")
-            && back.name.contains("saved from the console at step"),
+        // No cyclic stage: no CSR to name.
+        back.name
+            .starts_with("glass_beads, pluviation: saved from the console at step"),
         "the saved preset names what was saved, not the preset opened: {}",
         back.name
     );
@@ -407,5 +438,95 @@ fn failures_are_shown_not_lost() {
         a.status.phase == Phase::Failed
     });
     assert!(logged(&app, "no_such_sand"), "{:?}", app.log);
+    h.finish().unwrap();
+}
+
+#[test]
+fn run_to_the_next_reversal_and_to_the_end_of_a_stage_then_pause() {
+    let dir = tempfile::tempdir().unwrap();
+    let h = live::spawn(config(
+        preset(
+            "[[stage]]\nkind = \"cyclic\"\ncsr = 0.05\nmax_cycles = 5",
+            false,
+        ),
+        true,
+        dir.path(),
+    ));
+    let mut app = App::new(true, false);
+    wait(&h, &mut app, "the first snapshot", |a| a.status.stages > 0);
+    assert_eq!(app.status.phase, Phase::Paused);
+    let first = app.status.stage_index;
+    h.send(Command::RunToStageEnd);
+    wait(&h, &mut app, "the end of the first stage", |a| {
+        logged(a, "paused at the end of stage 1")
+    });
+    wait(&h, &mut app, "paused", |a| a.status.phase == Phase::Paused);
+    assert_eq!(app.status.stage_index, first + 1, "stopped between stages");
+    // From before cycling: the first reversal of the cyclic stage ahead.
+    h.send(Command::RunToReversal);
+    wait(&h, &mut app, "the first reversal", |a| {
+        logged(a, "paused at reversal 1 (N = 0.5)")
+    });
+    wait(&h, &mut app, "paused", |a| a.status.phase == Phase::Paused);
+    assert!(app.status.cycling);
+    assert!(
+        (app.status.cycle - 0.5).abs() < 1e-12,
+        "N = 0.5 at the reversal"
+    );
+    h.send(Command::RunToReversal);
+    wait(&h, &mut app, "the second reversal", |a| {
+        logged(a, "paused at reversal 2 (N = 1.0)")
+    });
+    wait(&h, &mut app, "paused", |a| a.status.phase == Phase::Paused);
+    assert!(
+        (app.status.cycle - 1.0).abs() < 1e-12,
+        "{}",
+        app.status.cycle
+    );
+    // Exactly at the reversal: the last row is the reversal's.
+    assert_eq!(
+        app.log
+            .iter()
+            .filter(|e| e.kind == EventKind::Reversal)
+            .count(),
+        2
+    );
+    h.finish().unwrap();
+}
+
+#[test]
+fn slow_motion_keeps_to_its_pace_and_no_reversal_without_cycling() {
+    let dir = tempfile::tempdir().unwrap();
+    let h = live::spawn(config(preset("", false), true, dir.path()));
+    let mut app = App::new(true, false);
+    wait(&h, &mut app, "the first snapshot", |a| a.status.stages > 0);
+    assert_eq!(app.status.pace, None, "full speed by default");
+    for _ in 0..live::PACES.len() + 2 {
+        h.send(Command::Pace(1));
+    }
+    let slowest = live::PACES[live::PACES.len() - 1].unwrap();
+    wait(&h, &mut app, "the slowest pace", |a| {
+        a.status.pace == Some(slowest)
+    });
+    h.send(Command::TogglePause);
+    wait(&h, &mut app, "some steps", |a| a.status.steps >= 2);
+    // The pace bounds simulated time by wall time (a slow machine only
+    // makes it fall behind, never run ahead).
+    let (t0, wall) = (app.status.time, Instant::now());
+    wait(&h, &mut app, "more steps", |a| a.status.steps >= 6);
+    let (dt_sim, dt_wall) = (app.status.time - t0, wall.elapsed().as_secs_f64());
+    assert!(
+        dt_sim <= slowest * dt_wall + 2.0 * app.status.dt,
+        "{dt_sim} s simulated in {dt_wall} s at {slowest}× real time"
+    );
+    h.send(Command::Pace(-100));
+    wait(&h, &mut app, "full speed again", |a| {
+        a.status.pace.is_none()
+    });
+    assert_eq!(app.status.csr, None, "no cyclic test, no CSR");
+    h.send(Command::RunToReversal);
+    wait(&h, &mut app, "a refusal", |a| {
+        logged(a, "no load reversal ahead")
+    });
     h.finish().unwrap();
 }

@@ -1,4 +1,4 @@
-//! Contract: packing files (SPEC §8). A good file loads with its box and its
+//! Contract: packing files (docs/physics.md §8). A good file loads with its box and its
 //! clumps; a malformed one gets one message naming the file, the line and
 //! what is wrong, and the CLI exits with code 2 — never a panic.
 

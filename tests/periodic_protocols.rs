@@ -66,6 +66,26 @@ fn periodic_cell_consolidates_shears_and_resumes_bit_identical() {
     for s in [consolidated.sigma_x, consolidated.sigma_y] {
         assert!((s - 20e3).abs() < 0.011 * 20e3, "consolidated to {s} Pa");
     }
+    // The stage results carry the cell's stresses, not the walls' zeros.
+    let compact = whole
+        .results()
+        .iter()
+        .find(|r| r.stage == "compact")
+        .expect("a compaction result");
+    assert!(
+        (compact.p - 20e3).abs() < 0.011 * 20e3,
+        "stage p is the cell's mean stress: {}",
+        compact.p
+    );
+    for s in [compact.sigma_x, compact.sigma_y] {
+        assert!((s - 20e3).abs() < 0.011 * 20e3, "stage stress {s} Pa");
+    }
+    let summary = grainlab::io::output::summary(&whole, "t", "t.toml", 5, "finished", 0.0);
+    assert!(
+        summary.get("wall_stresses").is_none(),
+        "no walls, no wall stresses"
+    );
+    assert!(summary["p"].as_f64().unwrap() > 0.0, "{}", summary["p"]);
     // Simple shear tilts the cell at constant area; the lengths stay.
     let cyclic: Vec<_> = whole
         .history()

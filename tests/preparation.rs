@@ -1,4 +1,4 @@
-//! Contract: sample preparation (SPEC §2, §4, §5).
+//! Contract: sample preparation (docs/physics.md §2, §4, §5).
 //! * Grain sizes: area-weighted D50 = 0.4 mm ± 2 %, Cu = 1.5 ± 3 %, all in
 //!   [0.2, 0.5] mm, for a paper-sized sample.
 //! * Shape conversion keeps every grain's area (so the size distribution),

@@ -1,5 +1,5 @@
 //! Contract: headless runs and checkpoints.
-//! * `grainlab run PRESET --out DIR` writes history.csv (SPEC §7 columns),
+//! * `grainlab run PRESET --out DIR` writes history.csv (docs/physics.md §7 columns),
 //!   summary.json, the final state (resumable, plus a packing CSV and box)
 //!   and an SVG with force chains; consolidation ends with both wall
 //!   stresses within 1 % of p0.

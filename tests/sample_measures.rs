@@ -1,4 +1,4 @@
-//! Contract: the sample measures of SPEC §2 beyond the box void ratio.
+//! Contract: the sample measures of docs/physics.md §2 beyond the box void ratio.
 //! * The interior void ratio of a square lattice of touching disks is
 //!   `4/π − 1 = 0.2732`, exactly when the window's edges run between
 //!   disks, within the grid's error when they cut disks through their

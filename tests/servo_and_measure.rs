@@ -1,5 +1,5 @@
 //! Contract: walls and measurements.
-//! * Servo walls (SPEC §5 gain) bring a packing to the target stress on all
+//! * Servo walls (docs/physics.md §5 gain) bring a packing to the target stress on all
 //!   four walls within 1 %, with a small unbalanced-force ratio; the
 //!   Love–Weber stress of the grains then equals the wall stresses and is
 //!   symmetric.

@@ -49,6 +49,18 @@ fn consolidation_by_hand_then_strain_control() {
     let mut pauses = Vec::new();
     loop {
         match run.run_to_end().unwrap() {
+            Status::WaitingForIncrement if run.current_target() == 0.0 => {
+                // By hand, the first increment waits too, nothing loaded.
+                assert!(pauses.is_empty(), "only before the first increment");
+                assert!(
+                    run.plan()
+                        .contains("first increment: servo walls to 10 kPa"),
+                    "{}",
+                    run.plan()
+                );
+                run.next_increment();
+                assert_eq!(run.current_target(), 10e3, "i starts the first increment");
+            }
             Status::WaitingForIncrement => {
                 let s = grainlab::measure::wall_stresses(run.sim()).unwrap();
                 let held = s.iter().sum::<f64>() / 4.0;

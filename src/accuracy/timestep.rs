@@ -1,5 +1,5 @@
 //! Study 1: the time-step factor (0.05 … 1.0 of the critical step), for the
-//! clump bound and the paper's per-disk bound (SPEC §1). Errors of the
+//! clump bound and the paper's per-disk bound (docs/physics.md §1). Errors of the
 //! two-disk collision against the analytic contact duration and
 //! restitution, and of a consolidated sample's e and p' against the run at
 //! factor 0.05 (clump bound), from the same pluviated packing.

@@ -22,7 +22,7 @@ pub fn ui(a: UiArgs) -> Result<(), Fail> {
     preset.allow_large(a.allow_large);
     let lib = library::library_dir(a.library.as_deref())?;
     // Consolidation by hand opens paused, so the class sees the first step.
-    let paused = preset.consolidation.as_ref().is_some_and(|c| c.by_hand);
+    let paused = a.paused || preset.consolidation.as_ref().is_some_and(|c| c.by_hand);
     let cfg = WorkerConfig {
         preset,
         library: lib,

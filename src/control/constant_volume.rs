@@ -1,4 +1,4 @@
-//! Constant-volume (undrained) pure shear, SPEC §6: the top and bottom
+//! Constant-volume (undrained) pure shear, docs/physics.md §6: the top and bottom
 //! walls move in at `Vy` and the sides out (or the reverse), with the side
 //! speed chosen each step so that the area after the step is exactly `A0`.
 

@@ -13,7 +13,7 @@ pub use servo::drive_walls;
 use crate::math::Real;
 use crate::model::{Servo, WallDrive, Walls};
 
-/// The servo gain of SPEC §5, `G = 0.5·L/(k_wall·N_c·dt)`.
+/// The servo gain of docs/physics.md §5, `G = 0.5·L/(k_wall·N_c·dt)`.
 pub const SERVO_GAIN: Real = 0.5;
 
 /// Every wall servo-controlled to `target` (Pa), at most `max_speed` (m/s).

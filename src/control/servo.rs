@@ -1,4 +1,4 @@
-//! Wall drives: fixed, set speed, or the stress servo of SPEC §5,
+//! Wall drives: fixed, set speed, or the stress servo of docs/physics.md §5,
 //! `v = G·(σ_target − σ)` inward with `G = gain·L·t/(k_wall·N_c·dt)`, capped.
 
 use crate::error::SimError;

@@ -1,4 +1,4 @@
-//! Files in and out: packings (SPEC §8), outlines, presets, the run
+//! Files in and out: packings (docs/physics.md §8), outlines, presets, the run
 //! directory and its figures.
 
 pub mod checkpoint_file;

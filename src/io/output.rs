@@ -1,5 +1,5 @@
 //! Run outputs, each written atomically (a temporary file, then renamed):
-//! `history.csv` (SPEC §7), `summary.json`, the final state
+//! `history.csv` (docs/physics.md §7), `summary.json`, the final state
 //! (`final_state.json`, a resumable checkpoint, and `final_packing.csv` with
 //! its `.box`) and, on request, `final.vtk` for ParaView. The figures are
 //! in [`super::figures`].
@@ -131,7 +131,6 @@ pub fn summary(
     wall_s: f64,
 ) -> serde_json::Value {
     let sim = run.sim();
-    let stresses = crate::measure::wall_stresses(sim).unwrap_or([0.0; 4]);
     let mut summary = serde_json::json!({
         "grainlab_version": env!("CARGO_PKG_VERSION"),
         "preset": preset_path,
@@ -148,12 +147,20 @@ pub fn summary(
         "e_interior": run.interior_void_ratio(),
         "z": crate::measure::coordination(sim).z,
         "fabric": crate::measure::fabric(sim),
-        "wall_stresses": WallSide::ALL.iter().zip(stresses).map(|(w, s)| (w.name(), s)).collect::<std::collections::BTreeMap<_, _>>(),
+        "p": crate::measure::mean_stress(sim),
         "stages": run.results(),
         "liquefaction": run.liquefaction(),
         "undrained": run.undrained(),
         "events": run.events().iter().filter(|e| e.in_summary()).map(|e| e.to_string()).collect::<Vec<_>>(),
     });
+    if let Some(stresses) = crate::measure::wall_stresses(sim) {
+        let by_side: std::collections::BTreeMap<_, _> = WallSide::ALL
+            .iter()
+            .zip(stresses)
+            .map(|(w, s)| (w.name(), s))
+            .collect();
+        summary["wall_stresses"] = serde_json::json!(by_side);
+    }
     if let Some(c) = sim.cell() {
         let s = c.stress;
         summary["boundary"] = "periodic".into();

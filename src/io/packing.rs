@@ -1,4 +1,4 @@
-//! Packing files (SPEC §8): a CSV with header `x,y,r` (metres), optionally a
+//! Packing files (docs/physics.md §8): a CSV with header `x,y,r` (metres), optionally a
 //! fourth column `grain` grouping disks into clumps, and the box in a
 //! sidecar `NAME.box` holding `xmin xmax ymin ymax`. Every malformed line is
 //! reported with its file and line number.

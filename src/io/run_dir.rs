@@ -93,7 +93,7 @@ impl<'a> Extras<'a> {
     }
 }
 
-/// Writes the sample of `sim` into `dir` as a packing file (SPEC §8),
+/// Writes the sample of `sim` into `dir` as a packing file (docs/physics.md §8),
 /// `NAME.csv` and, with walls, `NAME.box`. Errors name the file.
 pub fn write_packing(dir: &Path, sim: &crate::sim::Simulation, name: &str) -> Result<(), String> {
     let (csv, bx) = output::packing_csv(sim);
@@ -150,7 +150,6 @@ pub fn write(dir: &Path, run: &Run, label: RunLabel, extras: Extras) -> Result<(
             figures::ru_gamma(
                 run.history(),
                 &format!("{} — R_u and shear strain", label.name),
-                run.p0(),
                 c.ru_limit,
                 c.strain_limit,
             ),

@@ -21,6 +21,20 @@ impl Preparation {
     }
 }
 
+/// The pace ladder: simulated seconds per wall-clock second (the real-time
+/// factor) the worker keeps to, from full speed (`None`) down to a few
+/// steps a second at a typical time step of 3e-7 s.
+pub const PACES: [Option<Real>; 8] = [
+    None,
+    Some(1e-3),
+    Some(3e-4),
+    Some(1e-4),
+    Some(3e-5),
+    Some(1e-5),
+    Some(3e-6),
+    Some(1e-6),
+];
+
 /// A command from the console to the worker.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Command {
@@ -43,6 +57,12 @@ pub enum Command {
     ForceChains(bool),
     /// Write the sample (SVG) and a resumable state to the save directory.
     Save,
+    /// Slower (−1) or faster (+1) along the pace ladder ([`PACES`]).
+    Pace(i8),
+    /// Run (at full speed) to the next load reversal, then pause.
+    RunToReversal,
+    /// Run (at full speed) to the end of the current stage, then pause.
+    RunToStageEnd,
     /// Stop the worker.
     Quit,
 }

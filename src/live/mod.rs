@@ -8,6 +8,6 @@ pub mod latest;
 pub mod snapshot;
 pub mod worker;
 
-pub use command::{Command, Preparation};
+pub use command::{Command, Preparation, PACES};
 pub use snapshot::{Chain, Event, EventKind, Phase, Shapes, Snapshot, Status};
 pub use worker::{spawn, spawn_on, WorkerConfig, WorkerHandle, WorkerStats};

@@ -143,8 +143,17 @@ pub struct Status {
     pub gamma: Real,
     /// Load cycles (halves).
     pub cycle: Real,
-    /// CSR in force while cycling, else the one cycling will start with.
-    pub csr: Real,
+    /// The CSR of the run's cyclic test ([`crate::protocol::Run::test_csr`]):
+    /// in force while cycling, the one it ended at afterwards, the one it
+    /// will start at before; `None` without a cyclic test.
+    pub csr: Option<Real>,
+    /// The pace: simulated seconds per wall second, `None` at full speed.
+    pub pace: Option<Real>,
+    /// Where a "run to" key is taking the run, if one is.
+    pub running_to: Option<&'static str>,
+    /// Whether the sample has its box yet (a pluviated sample gets it when
+    /// the fall is over): e is meaningless before.
+    pub has_box: bool,
     /// A CSR change waiting for the next reversal.
     pub pending_csr: Option<Real>,
     /// Consolidation stress p0' (Pa), 0 before consolidation.

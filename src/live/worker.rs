@@ -4,7 +4,7 @@
 //! second. It never waits for the console: it only sleeps on the command
 //! channel when there is nothing to compute.
 
-use super::command::{Command, Preparation};
+use super::command::{Command, Preparation, PACES};
 use super::latest::{self, LatestReceiver, LatestSender};
 use super::snapshot::{self, Event, EventKind, Phase, Shapes, Snapshot, Status};
 use crate::io::preset::{PreparationSpec, Preset};
@@ -164,6 +164,35 @@ struct Worker {
     chunk: u64,
     rate: Rate,
     stats: WorkerStats,
+    /// Index into [`PACES`]: 0 is full speed.
+    pace: usize,
+    /// Where the pace is measured from: wall clock and simulated time.
+    pace_anchor: Option<(Instant, Real)>,
+    /// Where a "run to" stops and pauses.
+    goal: Option<Goal>,
+}
+
+/// Where a "run to" key stops.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Goal {
+    /// The next load reversal after `reversals` in stage `stage`, or the
+    /// first of a cyclic stage still to come.
+    Reversal { stage: usize, reversals: u32 },
+    /// The end of stage `stage`.
+    StageEnd { stage: usize },
+}
+
+/// How many steps [`Worker::advance`] runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Steps {
+    /// A chunk sized to about 10 ms, stopping at a pause.
+    Chunk,
+    /// Up to `n`, stopping at a pause.
+    UpTo(u64),
+    /// Up to `n`, stopping at the end of the current stage.
+    InStage(u64),
+    /// `n` while waiting for an increment, the walls holding it.
+    Held(u64),
 }
 
 /// Steps per second over windows of half a second of running.
@@ -227,6 +256,9 @@ impl Worker {
             chunk: 100,
             rate: Rate::default(),
             stats: WorkerStats::default(),
+            pace: 0,
+            pace_anchor: None,
+            goal: None,
         };
         match run {
             Some(run) => {
@@ -293,19 +325,33 @@ impl Worker {
                     Err(crossbeam_channel::TryRecvError::Disconnected) => return,
                 }
             }
-            if self.active() {
-                self.advance(None);
+            let wait = if self.active() {
+                let wait = match (self.goal, PACES[self.pace]) {
+                    (Some(goal), _) => {
+                        self.advance_to(goal);
+                        None
+                    }
+                    (None, None) => {
+                        self.advance(Steps::Chunk);
+                        None
+                    }
+                    (None, Some(rtf)) => self.advance_paced(rtf),
+                };
                 let due = self
                     .last_publish
                     .is_none_or(|t| t.elapsed().as_secs_f64() >= 1.0 / self.cfg.fps);
-                if due {
+                if due || (wait.is_some() && self.dirty) {
                     self.publish();
                 }
+                wait
             } else {
+                Some(Duration::from_millis(100))
+            };
+            if let Some(wait) = wait {
                 if self.dirty {
                     self.publish();
                 }
-                match self.rx.recv_timeout(Duration::from_millis(100)) {
+                match self.rx.recv_timeout(wait) {
                     Ok(Command::Quit) => return,
                     Ok(c) => self.handle(c),
                     Err(RecvTimeoutError::Timeout) => {}
@@ -319,23 +365,94 @@ impl Worker {
         !self.paused && self.phase == Phase::Running && self.run.is_some()
     }
 
-    /// Runs `n` steps (or a chunk sized to about 10 ms) and records what
-    /// happened.
-    fn advance(&mut self, n: Option<u64>) {
+    /// Slow motion: the steps that keep simulated time at `rtf` times the
+    /// wall clock since the pace was set, at most a chunk. Returns how long
+    /// to wait for the next step when none is due yet.
+    fn advance_paced(&mut self, rtf: Real) -> Option<Duration> {
+        let (t, dt) = {
+            let run = self.run.as_ref()?;
+            (run.total_time(), run.sim().dt())
+        };
+        let (wall0, sim0) = *self.pace_anchor.get_or_insert((Instant::now(), t));
+        let ahead = sim0 + wall0.elapsed().as_secs_f64() * rtf - t;
+        let due = (ahead / dt).floor();
+        if due < 1.0 {
+            // Sleep on the command channel until the next step is due.
+            let s = ((dt - ahead) / rtf).clamp(1e-3, 0.05);
+            return Some(Duration::from_secs_f64(s));
+        }
+        self.advance(Steps::UpTo((due as u64).min(self.chunk)));
+        if due as u64 > 4 * self.chunk {
+            // Behind the pace (a slow machine): do not race to catch up.
+            self.pace_anchor = None;
+        }
+        None
+    }
+
+    /// Runs towards `goal` for about 10 ms, exactly to it: one step at a
+    /// time to a reversal, or to the end of the stage; pauses there.
+    fn advance_to(&mut self, goal: Goal) {
+        let t0 = Instant::now();
+        while t0.elapsed().as_secs_f64() < 0.01 {
+            match goal {
+                Goal::Reversal { .. } => self.advance(Steps::UpTo(1)),
+                Goal::StageEnd { .. } => self.advance(Steps::InStage(self.chunk)),
+            }
+            let Some(run) = self.run.as_ref() else {
+                return;
+            };
+            let reached = match goal {
+                Goal::Reversal { stage, reversals } if run.cycling() => {
+                    let before = if run.current() == stage { reversals } else { 0 };
+                    run.reversals() > before
+                }
+                // Cycling ended (or none is left to come): stop there.
+                Goal::Reversal { .. } => run.liquefaction().is_some() || run.next_csr().is_none(),
+                Goal::StageEnd { stage } => run.current() != stage,
+            };
+            let text = if reached {
+                match goal {
+                    Goal::Reversal { .. } if run.cycling() => format!(
+                        "paused at reversal {} (N = {:.1})",
+                        run.reversals(),
+                        run.cycles()
+                    ),
+                    Goal::Reversal { .. } => "paused: cycling ended before a reversal".into(),
+                    Goal::StageEnd { stage } => {
+                        format!("paused at the end of stage {}", stage + 1)
+                    }
+                }
+            } else if self.phase != Phase::Running {
+                "stopped: the run is waiting or has ended".into()
+            } else {
+                continue;
+            };
+            self.goal = None;
+            self.paused = self.phase == Phase::Running;
+            self.pace_anchor = None;
+            self.info(EventKind::Info, text);
+            return;
+        }
+    }
+
+    /// Runs the steps `how` asks for and records what happened.
+    fn advance(&mut self, how: Steps) {
         let Some(run) = self.run.as_mut() else {
             return;
         };
         let before = run.total_steps();
         let t0 = Instant::now();
-        let result = match n {
-            Some(n) => run.step_held(n),
-            None => run.advance(self.chunk),
+        let result = match how {
+            Steps::Held(n) => run.step_held(n),
+            Steps::Chunk => run.advance(self.chunk),
+            Steps::UpTo(n) => run.advance(n),
+            Steps::InStage(n) => run.advance_in_stage(n),
         };
         let dt = t0.elapsed().as_secs_f64();
         let steps = run.total_steps() - before;
         self.stats.steps += steps;
         self.stats.running_s += dt;
-        if n.is_none() {
+        if how == Steps::Chunk {
             // Aim at 10 ms a chunk: commands are answered within a frame.
             let per_step = dt / steps.max(1) as f64;
             let want = (0.01 / per_step.max(1e-9)) as u64;
@@ -383,21 +500,40 @@ impl Worker {
             Command::Quit => {}
             Command::TogglePause => {
                 self.paused = !self.paused;
+                self.goal = None;
+                self.pace_anchor = None;
                 let t = if self.paused { "paused" } else { "resumed" };
                 self.info(EventKind::Info, t);
             }
+            Command::Pace(d) => {
+                let k = self.pace as i64 + d as i64;
+                self.pace = k.clamp(0, PACES.len() as i64 - 1) as usize;
+                self.pace_anchor = None;
+                let t = match PACES[self.pace] {
+                    None => "pace: full speed".to_string(),
+                    Some(r) => format!("pace: {r:.0e} × real time"),
+                };
+                self.info(EventKind::Info, t);
+            }
+            Command::RunToReversal => self.set_goal(true),
+            Command::RunToStageEnd => self.set_goal(false),
             Command::Step(n) => match self.phase {
                 // Waiting for an increment is a pause: steps hold the walls
                 // at the increment reached.
-                Phase::WaitingForIncrement => self.advance(Some(n)),
-                Phase::Running if self.paused => self.advance(Some(n)),
+                Phase::WaitingForIncrement => self.advance(Steps::Held(n)),
+                Phase::Running if self.paused => self.advance(Steps::Held(n)),
                 Phase::Running => {
                     self.info(EventKind::Info, "single steps need a pause first (space)")
                 }
-                _ => self.info(
-                    EventKind::Info,
-                    "nothing to step: the run has ended (p, c: new sample; u: cycle it)",
-                ),
+                _ => {
+                    let t = match self.run.as_ref().map(Run::can_cycle) {
+                        Some(Ok(())) => {
+                            "nothing to step: the run has ended (p, c: new sample; u: cycle it)"
+                        }
+                        _ => "nothing to step: the run has ended (p, c: new sample)",
+                    };
+                    self.info(EventKind::Info, t)
+                }
             },
             Command::AdjustCsr(d) => self.adjust_csr(d),
             Command::NewSample(p) => {
@@ -457,6 +593,49 @@ impl Worker {
         }
     }
 
+    /// Starts a "run to": the next reversal (`reversal`) or the end of the
+    /// current stage; refused, saying why, when there is none.
+    fn set_goal(&mut self, reversal: bool) {
+        let Some(run) = self.run.as_ref() else {
+            return self.info(EventKind::Info, "no sample");
+        };
+        if !matches!(self.phase, Phase::Running) {
+            let t = match self.phase {
+                Phase::WaitingForIncrement => "waiting for an increment: press i first",
+                _ => "the run has ended",
+            };
+            return self.info(EventKind::Info, t);
+        }
+        let stage = run.current();
+        let goal = if reversal {
+            if !run.cycling() && run.next_csr().is_none() {
+                return self.info(
+                    EventKind::Info,
+                    "no load reversal ahead: the run has no cyclic stage (u queues one)",
+                );
+            }
+            Goal::Reversal {
+                stage,
+                reversals: run.reversals(),
+            }
+        } else {
+            Goal::StageEnd { stage }
+        };
+        let t = match goal {
+            Goal::Reversal { .. } => "running to the next reversal".to_string(),
+            Goal::StageEnd { .. } => {
+                format!(
+                    "running to the end of stage {} ({})",
+                    stage + 1,
+                    run.stage_name()
+                )
+            }
+        };
+        self.goal = Some(goal);
+        self.paused = false;
+        self.info(EventKind::Info, t);
+    }
+
     fn adjust_csr(&mut self, d: Real) {
         let template = cyclic_template(&self.preset).csr;
         let Some(run) = self.run.as_mut() else {
@@ -476,18 +655,16 @@ impl Worker {
     /// opened), and the CSR now in force.
     fn saved_preset(&self, run: &Run) -> Preset {
         let mut p = self.preset.clone();
-        let csr = if run.cycling() {
-            run.pending_csr().unwrap_or(run.csr())
-        } else {
-            run.next_csr().unwrap_or(cyclic_template(&p).csr)
-        };
+        // The CSR the status panel shows (Run::test_csr).
+        let csr = run.test_csr();
         for st in &mut p.stages {
-            if let StageSpec::Cyclic(c) = st {
+            if let (StageSpec::Cyclic(c), Some(csr)) = (st, csr) {
                 c.csr = csr;
             }
         }
+        let csr_text = csr.map(|c| format!(", CSR {c:.3}")).unwrap_or_default();
         p.name = format!(
-            "{}, {}, CSR {csr:.3}: saved from the console at step {}",
+            "{}, {}{csr_text}: saved from the console at step {}",
             p.sample.material,
             p.preparation.label(),
             run.total_steps()
@@ -613,7 +790,12 @@ impl Worker {
             progress: run.stage_progress(),
             result: run.result(),
             plan: run.plan(),
-            e: measure::void_ratio(sim).unwrap_or(Real::NAN),
+            // No void ratio before a pluviated sample has its box.
+            e: if run.stage_name() == "pluviate" {
+                Real::NAN
+            } else {
+                measure::void_ratio(sim).unwrap_or(Real::NAN)
+            },
             z: measure::coordination(sim).z,
             e_interior: row.e_interior,
             z_mechanical: row.z_mechanical,
@@ -622,11 +804,13 @@ impl Worker {
             r_u: row.r_u,
             gamma,
             cycle,
-            csr: if is_cycling {
-                run.csr()
-            } else {
-                run.next_csr().unwrap_or(template.csr)
-            },
+            csr: run.test_csr(),
+            pace: PACES[self.pace],
+            running_to: self.goal.map(|g| match g {
+                Goal::Reversal { .. } => "the next reversal",
+                Goal::StageEnd { .. } => "the end of the stage",
+            }),
+            has_box: run.stage_name() != "pluviate",
             pending_csr: if is_cycling { run.pending_csr() } else { None },
             p0: run.p0(),
             ru_limit: cyc.ru_limit,

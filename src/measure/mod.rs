@@ -70,7 +70,7 @@ pub fn stress_tensor(sim: &Simulation, area: Option<Real>) -> Option<Mat2> {
 }
 
 /// Mean stress `p = (σ_xx + σ_yy)/2` and deviator `q = (σ_yy − σ_xx)/2` of
-/// a stress tensor (SPEC §6 sign convention).
+/// a stress tensor (docs/physics.md §6 sign convention).
 pub fn p_q(s: &Mat2) -> (Real, Real) {
     (0.5 * (s[(0, 0)] + s[(1, 1)]), 0.5 * (s[(1, 1)] - s[(0, 0)]))
 }

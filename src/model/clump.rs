@@ -1,12 +1,12 @@
 //! Mass properties of a clump (a rigid union of overlapping disks): area,
-//! centroid and polar moment of inertia, by the two models of SPEC §1.
+//! centroid and polar moment of inertia, by the two models of docs/physics.md §1.
 //!
 //! The `exact` model integrates over the *union* of the disks with Green's
 //! theorem along the boundary of the union, which is made of the arcs of each
 //! circle that no other disk covers. Along each arc the integrands are
 //! trigonometric polynomials of degree ≤ 4, integrated by 8-point
 //! Gauss–Legendre on sub-arcs of at most π/8, so the result is exact to
-//! round-off (far inside SPEC's 1e-4).
+//! round-off (far inside the 1e-4 of docs/physics.md §1).
 
 use crate::math::{Real, Vec2};
 use crate::params::MassModel;

@@ -1,5 +1,5 @@
 //! The four rigid, straight, frictionless walls of the box and how each is
-//! driven: fixed, at a set speed, or by a stress servo (SPEC §5).
+//! driven: fixed, at a set speed, or by a stress servo (docs/physics.md §5).
 //!
 //! Wall speeds are *inward-positive*: a positive speed closes the box.
 
@@ -55,13 +55,13 @@ impl WallSide {
 }
 
 /// A stress servo: `v = G·(σ_target − σ)` inward with
-/// `G = gain·L·t / (k_wall·N_c·dt)`, capped at `max_speed` (SPEC §5). `σ` is
+/// `G = gain·L·t / (k_wall·N_c·dt)`, capped at `max_speed` (docs/physics.md §5). `σ` is
 /// the elastic wall stress (dashpots excluded), equal to the total at rest.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Servo {
     /// Target wall stress (Pa), compression positive.
     pub target: Real,
-    /// Gain factor; 0.5 in SPEC. Above 1 the wall overshoots and oscillates.
+    /// Gain factor; 0.5 by default (docs/physics.md §5). Above 1 the wall overshoots and oscillates.
     pub gain: Real,
     /// Largest wall speed (m/s).
     pub max_speed: Real,

@@ -1,6 +1,6 @@
 //! Initial configurations: a cloud of grains suspended for pluviation, a box
 //! of circles at a set void ratio, and the conversion of circles into library
-//! clumps of the same area (SPEC §4).
+//! clumps of the same area (docs/physics.md §4).
 
 use super::psd::SizeDistribution;
 use crate::math::{Real, Vec2};

@@ -1,4 +1,4 @@
-//! Building samples (SPEC §2, §4): grain sizes, initial placements, and the
+//! Building samples (docs/physics.md §2, §4): grain sizes, initial placements, and the
 //! conversion of circles into clumps of the shape library.
 
 pub mod build;

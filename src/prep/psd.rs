@@ -1,4 +1,4 @@
-//! Grain sizes (SPEC §2): an area-weighted distribution with a given D50 and
+//! Grain sizes (docs/physics.md §2): an area-weighted distribution with a given D50 and
 //! uniformity coefficient `Cu = D60/D10`, truncated to `[d_min, d_max]`.
 //!
 //! The area-weighted distribution is log-normal, `ln D ~ N(μ, σ)`, truncated

@@ -281,7 +281,7 @@ impl fmt::Display for RunEvent {
                 csr,
             } => write!(
                 f,
-                "step {step}: liquefied by {criterion} after {cycles} cycles at CSR {csr:.3}"
+                "step {step}: liquefied by {criterion} after N = {cycles:.2} cycles at CSR {csr:.3}"
             ),
             RunEvent::Failed { step, message } => write!(f, "step {step}: run stopped: {message}"),
         }
@@ -302,7 +302,7 @@ mod tests {
         };
         assert_eq!(
             e.to_string(),
-            "step 7: liquefied by R_u after 2.5 cycles at CSR 0.160"
+            "step 7: liquefied by R_u after N = 2.50 cycles at CSR 0.160"
         );
         let e = RunEvent::CsrApplied {
             step: 3,

@@ -1,4 +1,4 @@
-//! The history of a run (SPEC §7): one row per recording interval and at
+//! The history of a run (docs/physics.md §7): one row per recording interval and at
 //! every stage change, with strains, stresses, pore pressure, void ratio,
 //! coordination, unbalanced force, kinetic energy and time step; strains
 //! since the stage began and since the run began.
@@ -104,7 +104,7 @@ pub struct HistoryRow {
     pub gamma_xy: Real,
 }
 
-/// The CSV header, SPEC §7 order.
+/// The CSV header, docs/physics.md §7 order.
 pub const HEADER: &str = "step,time,stage,cycle,eps_x,eps_y,gamma,sigma_x,sigma_y,p,q,u,R_u,e,Z,unbalanced_force_ratio,kinetic_energy,dt,CSR,eps_v,eps_x_total,eps_y_total,eps_v_total,p_contacts,e_interior,Z_mechanical,sliding_fraction,tau_xy,gamma_xy";
 
 impl HistoryRow {

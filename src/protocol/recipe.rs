@@ -1,4 +1,4 @@
-//! The preparation recipes (SPEC §5): what scene each preparation starts
+//! The preparation recipes (docs/physics.md §5): what scene each preparation starts
 //! from and which stages bring it to a sample. Presets, sweeps and tests
 //! all build their samples here, so the constants below are the recipe,
 //! written once.

@@ -28,12 +28,36 @@ pub struct Loading {
     pub pending_csr: Option<Real>,
     /// Reversals so far in the current cyclic stage (half cycles).
     pub reversals: u32,
+    /// How far the current half cycle has gone, in [0, 1): the deviator's
+    /// way from the last reversal (from 0 in the first half) to ±τ_cyc,
+    /// never backwards (a liquefying sample's deviator can fall back short
+    /// of its target while time goes on).
+    #[serde(default)]
+    pub half_progress: Real,
 }
 
 impl Loading {
-    /// Load cycles, in halves.
+    /// Load cycles N, counted continuously: the half cycles completed,
+    /// halved, plus the fraction of the current half (docs/physics.md §6).
     pub fn cycles(&self) -> Real {
+        (self.reversals as Real + self.half_progress) / 2.0
+    }
+
+    /// Load cycles at the last reversal, in halves.
+    pub fn completed_cycles(&self) -> Real {
         self.reversals as Real / 2.0
+    }
+
+    /// Moves the current half cycle on to where the deviator `tau` (along
+    /// the direction of loading) now is, never back.
+    pub fn follow(&mut self, tau: Real, p0: Real) {
+        let target = self.csr * p0;
+        if target <= 0.0 {
+            return;
+        }
+        let from = if self.reversals == 0 { 0.0 } else { -target };
+        let frac = ((tau - from) / (target - from)).clamp(0.0, 1.0 - 1e-9);
+        self.half_progress = self.half_progress.max(frac);
     }
 }
 
@@ -390,5 +414,46 @@ pub(crate) fn stage_err(stage: &str, message: impl Into<String>) -> RunError {
     RunError::Stage {
         stage: stage.to_string(),
         message: message.into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Loading;
+
+    /// A quarter cycle from 0 to +τ, then halves between ±τ: N rises
+    /// continuously and is k/2 at the k-th reversal; a deviator that falls
+    /// back short of its target holds N.
+    #[test]
+    fn load_cycles_are_continuous_through_each_half() {
+        let p0 = 40e3;
+        let mut l = Loading {
+            csr: 0.1,
+            ..Loading::default()
+        };
+        let tau = 0.1 * p0;
+        let mut n = vec![l.cycles()];
+        l.follow(0.5 * tau, p0);
+        n.push(l.cycles());
+        // Reversal at +τ: the stage counts it and starts the next half.
+        l.reversals += 1;
+        l.half_progress = 0.0;
+        n.push(l.cycles());
+        // Along the new direction (−q), q = 0 is halfway from +τ to −τ.
+        l.follow(0.0, p0);
+        n.push(l.cycles());
+        l.reversals += 1;
+        l.half_progress = 0.0;
+        n.push(l.cycles());
+        let want = [0.0, 0.25, 0.5, 0.75, 1.0];
+        for (got, want) in n.iter().zip(want) {
+            assert!((got - want).abs() < 1e-12, "{n:?}");
+        }
+        l.follow(0.6 * tau, p0);
+        let held = l.cycles();
+        assert!((held - 1.4).abs() < 1e-12, "{held}");
+        l.follow(0.2 * tau, p0);
+        assert_eq!(l.cycles(), held, "never backwards");
+        assert_eq!(l.completed_cycles(), 1.0);
     }
 }

@@ -65,10 +65,18 @@ pub struct StageResult {
     /// Coordination number with rattlers removed at its end.
     #[serde(default)]
     pub z_mechanical: Real,
-    /// Mean stress at its end (Pa).
+    /// Mean stress at its end (Pa): the walls' mean, or the cell's.
     pub p: Real,
-    /// Unload/reload cycles (compaction).
-    pub cycles: u32,
+    /// Normal stresses at its end (Pa): of opposite walls, or the cell's.
+    #[serde(default)]
+    pub sigma_x: Real,
+    /// See `sigma_x`.
+    #[serde(default)]
+    pub sigma_y: Real,
+    /// Unload/reload cycles (compaction), or load cycles N (cyclic shear,
+    /// counted as in docs/physics.md §6); 0 for other stages.
+    #[serde(with = "crate::math::whole_as_integer")]
+    pub cycles: Real,
     /// Grains at its end.
     pub grains: usize,
 }
@@ -207,6 +215,47 @@ impl Run {
         })
     }
 
+    /// The one CSR that describes this run's cyclic test now, for the
+    /// console's status, its legend and a saved preset: the CSR in force
+    /// while cycling; after the test, the one it ended at; before it, the
+    /// one cycling will start at (a pending change, else the next cyclic
+    /// stage's). `None` when the run has no cyclic test.
+    pub fn test_csr(&self) -> Option<Real> {
+        if self.cycling() {
+            return Some(self.csr());
+        }
+        match self.liquefaction() {
+            Some(l) => Some(l.csr),
+            None => self.next_csr(),
+        }
+    }
+
+    /// Load reversals so far in the current cyclic stage (half cycles).
+    pub fn reversals(&self) -> u32 {
+        self.rig.d.loading.reversals
+    }
+
+    /// Whether [`Run::queue_cycling`] would accept: `Err` says why not.
+    pub fn can_cycle(&self) -> Result<(), String> {
+        if self.cycling() {
+            return Err("already cycling".into());
+        }
+        if self.rig.d.liquefaction.is_some() {
+            return Err("this sample has been cycled: start a new one (p or c)".into());
+        }
+        if self.consolidation_index().is_none() {
+            return Err("the run has no consolidation stage to cycle after".into());
+        }
+        Ok(())
+    }
+
+    fn consolidation_index(&self) -> Option<usize> {
+        self.d
+            .stages
+            .iter()
+            .rposition(|s| matches!(s, StageSpec::Consolidate(_) | StageSpec::Compact(_)))
+    }
+
     /// The result of the run's test in a few words, once there is one:
     /// liquefied or not and when (by which criterion), or the undrained
     /// peak and phase transformation.
@@ -214,7 +263,7 @@ impl Run {
         if let Some(l) = self.liquefaction() {
             return Some(match l.criterion {
                 Criterion::NotLiquefied => format!("no liquefaction in {} cycles", l.cycles),
-                c => format!("liquefied at N = {} by {}", l.cycles, c.name()),
+                c => format!("liquefied at N = {:.2} by {}", l.cycles, c.name()),
             });
         }
         self.undrained().map(|u| {
@@ -332,20 +381,10 @@ impl Run {
     /// the current stage, if consolidation is over) and the end are
     /// dropped. Returns what was done, in words.
     pub fn queue_cycling(&mut self, spec: Cyclic) -> Result<String, String> {
-        if self.cycling() {
-            return Err("already cycling".into());
-        }
-        if self.rig.d.liquefaction.is_some() {
-            return Err("this sample has been cycled: start a new one (p or c)".into());
-        }
-        let consolidation = self
-            .d
-            .stages
-            .iter()
-            .rposition(|s| matches!(s, StageSpec::Consolidate(_) | StageSpec::Compact(_)));
-        let Some(k) = consolidation else {
-            return Err("the run has no consolidation stage to cycle after".into());
-        };
+        self.can_cycle()?;
+        let k = self
+            .consolidation_index()
+            .expect("can_cycle found a consolidation");
         let keep = if self.d.current <= k {
             k + 1
         } else {
@@ -371,7 +410,10 @@ impl Run {
     /// it by hand.
     pub fn plan(&self) -> String {
         let Some(stage) = self.current_stage() else {
-            return "finished: start a new sample (p, c) or cycle it (u)".into();
+            return match self.can_cycle() {
+                Ok(()) => "finished: start a new sample (p, c) or cycle it (u)".into(),
+                Err(_) => "finished: start a new sample (p, c)".into(),
+            };
         };
         let st = self.d.state.as_ref().filter(|_| self.d.clock.started);
         let now = stage.describe(st, &self.rig);
@@ -509,6 +551,10 @@ impl Run {
             });
             stage.enter(state, &mut self.rig)?;
             self.rig.record(stage.name())?;
+            if self.rig.d.paused {
+                // The stage waits for the user before its first step.
+                return Ok(false);
+            }
         }
         stage.step(state, &mut self.rig, n, &mut self.d.clock.chunk_done)
     }
@@ -517,10 +563,12 @@ impl Run {
         let stage = &self.d.stages[self.d.current];
         let name = stage.name();
         self.rig.record(name)?;
-        let s = measure::wall_stresses(&self.rig.sim).unwrap_or([0.0; 4]);
+        let (sigma_x, sigma_y, _) =
+            measure::boundary_stresses(&self.rig.sim).unwrap_or((0.0, 0.0, 0.0));
         let cycles = match &self.d.state {
-            Some(StageState::Compact(c)) => c.cycles,
-            _ => 0,
+            Some(StageState::Compact(c)) => Real::from(c.cycles),
+            Some(StageState::Cyclic(_)) => self.rig.d.loading.cycles(),
+            _ => 0.0,
         };
         self.d.results.push(StageResult {
             stage: name.to_string(),
@@ -530,7 +578,10 @@ impl Run {
             e_interior: self.rig.interior_void_ratio(),
             z: measure::coordination(&self.rig.sim).z,
             z_mechanical: measure::fabric(&self.rig.sim).z_mechanical,
-            p: s.iter().sum::<Real>() / 4.0,
+            // The walls' mean, or the cell's.
+            p: self.rig.mean_stress(),
+            sigma_x,
+            sigma_y,
             cycles,
             grains: self.rig.sim.grains().len(),
         });

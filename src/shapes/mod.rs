@@ -1,4 +1,4 @@
-//! The shape library (SPEC §3): grain outlines generated or imported, their
+//! The shape library (docs/physics.md §3): grain outlines generated or imported, their
 //! descriptors, the disk clumps fitted to them, and the per-material
 //! library files.
 

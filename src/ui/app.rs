@@ -26,8 +26,8 @@ pub struct App {
     pub cell: Option<crate::math::Mat2>,
     /// Strongest contacts, when shown.
     pub chains: Option<Vec<Chain>>,
-    /// Stress path `(p', q)` so far (Pa), with `(R_u, gamma)`.
-    pub path: Vec<[Real; 4]>,
+    /// Stress path `(p', q)` so far (Pa), with `(R_u, gamma, e)`.
+    pub path: Vec<[Real; 5]>,
     /// Where in `path` cyclic shear began: from then on the panel shows
     /// the cyclic path alone, at its own scale.
     pub cyclic_from: Option<usize>,
@@ -39,6 +39,9 @@ pub struct App {
     pub show_chains: bool,
     /// Help overlay on.
     pub show_help: bool,
+    /// The stress-path panel shows e against p' (the compression curve)
+    /// instead of q against p'.
+    pub show_e_p: bool,
     /// Zoom factor of the sample panel (1 = whole box).
     pub zoom: Real,
     /// Pan of the sample panel, as fractions of the box.
@@ -82,7 +85,7 @@ impl App {
                 self.cyclic_from = Some(self.path.len());
             }
             if r.p > 0.0 {
-                self.path.push([r.p, r.q, r.r_u, r.gamma]);
+                self.path.push([r.p, r.q, r.r_u, r.gamma, r.e]);
             }
         }
         for e in s.events {

@@ -112,6 +112,7 @@ pub fn frame_loop<B: ratatui::backend::Backend>(
                     Action::Pan(x, y) => app.pan_by(x, y),
                     Action::Zoom(z) => app.zoom_by(z),
                     Action::ToggleHelp => app.show_help = true,
+                    Action::ToggleEpView => app.show_e_p = !app.show_e_p,
                     Action::Unbound => {}
                 }
             }

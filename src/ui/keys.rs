@@ -16,6 +16,8 @@ pub enum Action {
     Zoom(f64),
     /// Help overlay on or off.
     ToggleHelp,
+    /// The stress-path panel: q–p' or e–p'.
+    ToggleEpView,
     /// Leave the console.
     Quit,
     /// A key with no action of its own (it closes the help).
@@ -25,6 +27,9 @@ pub enum Action {
 /// The keys, for the help overlay: `(key, what it does)`.
 pub const KEYS: &[(&str, &str)] = &[
     ("space", "pause / resume"),
+    ("< / >", "slower / faster (pace: × real time)"),
+    ("r", "run to the next load reversal, pause"),
+    ("e", "run to the end of the stage, pause"),
     ("n / N", "one step / a hundred steps (paused)"),
     ("+ / -", "CSR ± 0.01 (at the next reversal)"),
     ("p", "new dry-pluviation sample"),
@@ -33,6 +38,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("u", "start undrained cycling"),
     ("m", "next material"),
     ("f", "force chains on / off"),
+    ("v", "stress path: q–p' or e–p'"),
     ("arrows", "pan the sample"),
     ("z / Z", "zoom in / out"),
     ("s", "save a snapshot (SVG + state)"),
@@ -54,6 +60,11 @@ pub fn action(k: KeyEvent) -> Option<Action> {
     Some(match k.code {
         KeyCode::Char(' ') => Action::Send(Command::TogglePause),
         KeyCode::Char('n') => Action::Send(Command::Step(1)),
+        KeyCode::Char('<') | KeyCode::Char(',') => Action::Send(Command::Pace(1)),
+        KeyCode::Char('>') | KeyCode::Char('.') => Action::Send(Command::Pace(-1)),
+        KeyCode::Char('r') => Action::Send(Command::RunToReversal),
+        KeyCode::Char('e') => Action::Send(Command::RunToStageEnd),
+        KeyCode::Char('v') => Action::ToggleEpView,
         KeyCode::Char('N') => Action::Send(Command::Step(100)),
         KeyCode::Char('+') | KeyCode::Char('=') => Action::Send(Command::AdjustCsr(0.01)),
         KeyCode::Char('-') | KeyCode::Char('_') => Action::Send(Command::AdjustCsr(-0.01)),

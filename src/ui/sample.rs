@@ -130,11 +130,23 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
 /// grains' extent without either.
 fn box_bounds(app: &App) -> Option<[Real; 4]> {
     if let Some(w) = app.walls {
+        // While a pluviated sample falls, its box is far taller than the
+        // grains: follow them, between the side walls and from the floor.
+        if app.status.stage == "pluviate" {
+            if let Some(g) = grain_extent(app) {
+                return Some([w[0], w[1], w[2], g[3].min(w[3]).max(w[2] + (w[1] - w[0]))]);
+            }
+        }
         return Some(w);
     }
     if let Some(h) = app.cell {
         return Some(crate::model::cell::bounding_box(&h));
     }
+    grain_extent(app)
+}
+
+/// The box around every grain.
+fn grain_extent(app: &App) -> Option<[Real; 4]> {
     let shapes = app.shapes.as_deref()?;
     let mut b = [Real::MAX, Real::MIN, Real::MAX, Real::MIN];
     for (g, p) in app.poses.iter().enumerate().take(shapes.grains()) {

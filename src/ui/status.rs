@@ -1,6 +1,7 @@
-//! The status panel: material, stage and its progress, what comes next,
-//! e, Z, p', q, R_u, cycle N, CSR (and a pending change), dt, steps/s,
-//! simulated time, and whether the physics is paused.
+//! The status panel: material, stage and its progress, the pace (and a
+//! "run to" under way), what comes next, e, Z, p', q, cycle N and CSR of
+//! the cyclic test (and a pending change), dt, steps/s, simulated time, and
+//! whether the physics is paused.
 
 use super::app::App;
 use super::theme::Theme;
@@ -62,21 +63,38 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         "stage",
         format!("{}/{} {}{done}", st.stage_index, st.stages, st.stage),
     ));
+    if let Some(rtf) = st.pace {
+        l1.push(Span::styled(format!("pace {rtf:.0e}×  "), theme.accent()));
+    }
+    if let Some(to) = st.running_to {
+        l1.push(Span::styled(format!("→ {to}  "), theme.accent()));
+    }
+    let ratio = |x: f64| {
+        if st.has_box && x.is_finite() {
+            format!("{x:.4}")
+        } else {
+            "–".into()
+        }
+    };
     let mut l2 = Vec::new();
-    l2.extend(kv("e", format!("{:.4}", st.e)));
+    l2.extend(kv("e", ratio(st.e)));
     // The interior window's e beside the box's; R_u is on its gauge.
-    l2.extend(kv("e_in", format!("{:.4}", st.e_interior)));
+    l2.extend(kv("e_in", ratio(st.e_interior)));
     l2.extend(kv("Z", format!("{:.2}", st.z)));
     l2.extend(kv("p'", format!("{:.1} kPa", st.p / 1e3)));
     l2.extend(kv("q", format!("{:.1} kPa", st.q / 1e3)));
     let mut l3 = Vec::new();
-    l3.extend(kv("N", format!("{:.1}", st.cycle)));
-    l3.push(Span::styled("CSR ", theme.dim()));
-    l3.push(Span::styled(format!("{:.3}", st.csr), theme.text()));
-    if let Some(p) = st.pending_csr {
-        l3.push(Span::styled(format!(" → {p:.3} pending"), theme.accent()));
+    // N and CSR only for a run with a cyclic test, and then the CSR that
+    // ran or will run.
+    if let Some(csr) = st.csr {
+        l3.extend(kv("N", format!("{:.2}", st.cycle)));
+        l3.push(Span::styled("CSR ", theme.dim()));
+        l3.push(Span::styled(format!("{csr:.3}"), theme.text()));
+        if let Some(p) = st.pending_csr {
+            l3.push(Span::styled(format!(" → {p:.3} pending"), theme.accent()));
+        }
+        l3.push(Span::raw("  "));
     }
-    l3.push(Span::raw("  "));
     l3.extend(kv("gamma", format!("{:.2} %", st.gamma * 100.0)));
     let mut l4 = Vec::new();
     l4.extend(kv("dt", format!("{:.2e} s", st.dt)));

@@ -5,43 +5,6 @@
 use super::{render, Axis, Figure, Look, Plot, Series, Stack, COLOURS};
 use crate::protocol::HistoryRow;
 
-/// Load cycles of each cyclic row, continuous: the half cycles completed
-/// (the history's `cycle`) plus the fraction of the current half done,
-/// read from the deviator's way from the last reversal (or from 0) to the
-/// target ±τ_cyc. A half that never reaches its target stays below its end.
-pub fn continuous_cycles(rows: &[&HistoryRow], p0: f64) -> Vec<f64> {
-    // The sign of the first half's target: that of the first clear move.
-    let first = rows
-        .iter()
-        .map(|r| r.q)
-        .find(|q| q.abs() > 1e-9 * p0.max(1.0))
-        .unwrap_or(1.0)
-        .signum();
-    // Never backwards: a liquefying sample's deviator falls back from a
-    // target it cannot reach, and time goes on.
-    let mut latest = 0.0f64;
-    rows.iter()
-        .map(|r| {
-            let tau = r.csr * p0;
-            let halves = (2.0 * r.cycle).round();
-            let n = if tau <= 0.0 {
-                r.cycle
-            } else {
-                let sign = if halves as i64 % 2 == 0 {
-                    first
-                } else {
-                    -first
-                };
-                let from = if halves == 0.0 { 0.0 } else { -tau };
-                let frac = ((sign * r.q - from) / (tau - from)).clamp(0.0, 1.0 - 1e-9);
-                r.cycle + 0.5 * frac
-            };
-            latest = latest.max(n);
-            latest
-        })
-        .collect()
-}
-
 fn cyclic(rows: &[HistoryRow]) -> Vec<&HistoryRow> {
     rows.iter().filter(|r| r.stage == "cyclic").collect()
 }
@@ -105,12 +68,12 @@ pub fn stress_path(rows: &[HistoryRow], title: &str, p0: f64) -> Result<Figure, 
 pub fn ru_gamma(
     rows: &[HistoryRow],
     title: &str,
-    p0: f64,
     ru_limit: f64,
     strain_limit: f64,
 ) -> Result<Figure, String> {
     let cyc = cyclic(rows);
-    let n = continuous_cycles(&cyc, p0);
+    // The history's N is continuous (docs/physics.md §6).
+    let n: Vec<f64> = cyc.iter().map(|r| r.cycle).collect();
     let nmax = n.iter().copied().fold(0.5, f64::max);
     let ru: Vec<(f64, f64)> = cyc.iter().zip(&n).map(|(r, &n)| (n, r.r_u)).collect();
     let gamma: Vec<(f64, f64)> = cyc
@@ -173,53 +136,4 @@ pub fn ru_gamma(
         },
     ]);
     render(&stack, (860, 700))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn row(cycle: f64, q: f64) -> HistoryRow {
-        HistoryRow {
-            stage: "cyclic".into(),
-            cycle,
-            q,
-            csr: 0.1,
-            ..HistoryRow::default()
-        }
-    }
-
-    /// A quarter to +τ, then halves between ±τ: N rises continuously and
-    /// is k/2 at each reversal.
-    #[test]
-    fn cycles_are_continuous_through_each_half() {
-        let p0 = 40e3;
-        let tau = 0.1 * p0;
-        let rows = [
-            row(0.0, 0.0),
-            row(0.0, 0.5 * tau),
-            row(0.5, tau),
-            row(0.5, 0.0),
-            row(1.0, -tau),
-            row(1.0, 0.0),
-            row(1.5, tau),
-        ];
-        let refs: Vec<&HistoryRow> = rows.iter().collect();
-        let n = continuous_cycles(&refs, p0);
-        let want = [0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5];
-        for (got, want) in n.iter().zip(want) {
-            assert!((got - want).abs() < 1e-6, "{n:?}");
-        }
-        // A deviator that falls back short of its target holds N.
-        let rows = [
-            row(0.0, 0.0),
-            row(0.0, 0.5 * tau),
-            row(1.0, -tau),
-            row(1.0, 0.6 * tau),
-            row(1.0, 0.2 * tau),
-        ];
-        let refs: Vec<&HistoryRow> = rows.iter().collect();
-        let n = continuous_cycles(&refs, p0);
-        assert!((n[3] - 1.4).abs() < 1e-6 && n[4] == n[3], "{n:?}");
-    }
 }

@@ -7,7 +7,7 @@
 pub mod cyclic;
 pub mod sample;
 
-pub use cyclic::{continuous_cycles, ru_gamma, stress_path};
+pub use cyclic::{ru_gamma, stress_path};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -109,7 +109,7 @@ pub struct DtSpec {
     pub fixed: Option<Real>,
 }
 
-/// Engine parameters (SPEC §1 defaults, from [`Params::default`]).
+/// Engine parameters (docs/physics.md §1 defaults, from [`Params::default`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EngineSpec {
@@ -224,7 +224,7 @@ impl EngineSpec {
     }
 }
 
-/// How the sample is prepared (SPEC §5).
+/// How the sample is prepared (docs/physics.md §5).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PreparationSpec {
@@ -269,7 +269,7 @@ pub enum PreparationSpec {
         #[serde(default)]
         target_measure: Measure,
     },
-    /// Start from a packing file (SPEC §8), e.g. from LAMMPS or YADE. With
+    /// Start from a packing file (docs/physics.md §8), e.g. from LAMMPS or YADE. With
     /// `[consolidation]` it is relaxed and consolidated first; without, it
     /// goes straight to the preset's stages.
     Packing {

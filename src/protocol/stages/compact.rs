@@ -1,4 +1,4 @@
-//! Static compaction (SPEC §5): servo to `p0`; while the void ratio is
+//! Static compaction (docs/physics.md §5): servo to `p0`; while the void ratio is
 //! above `target_e`, unload to `unload` and reload, at most `max_cycles`
 //! times. The void ratio reached is reported as it is, above or below.
 //!

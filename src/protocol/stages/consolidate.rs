@@ -1,4 +1,4 @@
-//! Isotropic consolidation (SPEC §5): every wall servo-controlled to
+//! Isotropic consolidation (docs/physics.md §5): every wall servo-controlled to
 //! `p0`, at once or in `increment` steps, each held until both wall
 //! stresses are within `tolerance` of it and the unbalanced-force ratio is
 //! below `ubf`. Consolidation by hand pauses after each increment.
@@ -109,6 +109,14 @@ impl Stage for Consolidate {
     }
 
     fn enter(&self, st: &mut ConsolidateState, rig: &mut Rig) -> Result<(), RunError> {
+        if rig.d.by_hand && self.increment > 0.0 {
+            // By hand, the first increment waits for the user too: nothing
+            // is loaded yet, and the boundary keeps what it was doing.
+            st.target = 0.0;
+            st.held = true;
+            rig.d.paused = true;
+            return Ok(());
+        }
         st.target = if self.increment > 0.0 {
             self.increment.min(self.p0)
         } else {
@@ -153,6 +161,14 @@ impl Stage for Consolidate {
     fn describe(&self, st: Option<&ConsolidateState>, rig: &Rig) -> String {
         let kpa = |x: Real| x / 1e3;
         match st {
+            Some(st) if st.held && st.target == 0.0 => format!(
+                "first increment: servo walls to {:.0} kPa of {:.0}, held until within \
+                 {:.1} % and UBF < {:.0e} (press i)",
+                kpa(self.next_target(st)),
+                kpa(self.p0),
+                self.tolerance * 100.0,
+                self.ubf
+            ),
             Some(st) if st.held => format!(
                 "next increment: servo walls from {:.0} to {:.0} kPa of {:.0}, held until \
                  within {:.1} % and UBF < {:.0e} (press i)",

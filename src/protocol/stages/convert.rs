@@ -1,4 +1,4 @@
-//! Shape conversion (SPEC §4): every circle becomes a grain drawn at random
+//! Shape conversion (docs/physics.md §4): every circle becomes a grain drawn at random
 //! from the run's material, with the same area and centre, randomly
 //! rotated (or at the preset's orientation). A following `grow` stage
 //! relaxes the overlaps this creates.

@@ -1,4 +1,4 @@
-//! Undrained cyclic pure shear (SPEC §6): constant volume, stress-controlled
+//! Undrained cyclic pure shear (docs/physics.md §6): constant volume, stress-controlled
 //! to `±csr·p0'`, reversing at each peak, until liquefaction
 //! (`R_u ≥ ru_limit` or `|γ| > strain_limit`) or `max_cycles`. The CSR in
 //! force and a pending change belong to the run ([`crate::protocol::rig::Loading`]);
@@ -166,6 +166,7 @@ impl Cyclic {
         if st.direction * tau >= rig.d.loading.csr * p0 {
             st.direction = -st.direction;
             rig.d.loading.reversals += 1;
+            rig.d.loading.half_progress = 0.0;
             if let Some(c) = rig.d.loading.pending_csr.take() {
                 rig.event(RunEvent::CsrApplied {
                     step: rig.total_steps(),
@@ -202,6 +203,8 @@ impl Cyclic {
         rig.run_steps(Self::NAME, 1)?;
         let p = rig.mean_stress();
         let gamma = rig.shear_strain(self.shear, st.shear0);
+        let (_, tau_now) = rig.shear_stress(self.shear);
+        rig.d.loading.follow(st.direction * tau_now, p0);
         if (p0 - p) / p0 >= self.ru_limit {
             self.end(st, rig, Criterion::PorePressure);
             return Ok(true);

@@ -1,4 +1,4 @@
-//! Dry pluviation (SPEC §5, paper Fig. 5): gravity on, the suspended grains
+//! Dry pluviation (docs/physics.md §5, paper Fig. 5): gravity on, the suspended grains
 //! fall and settle; then every grain whose centre is above `height` is
 //! removed, the top wall is put on the highest grain left, and gravity and
 //! the quasi-static damping come back.
