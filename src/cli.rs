@@ -40,6 +40,10 @@ pub enum Command {
         /// Run each headless for this many seconds and report steps/s.
         #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
         speed: Option<f64>,
+        /// Print the reference of every preset and sweep field (unit,
+        /// default, range) as markdown: docs/reference/presets.md.
+        #[arg(long, conflicts_with = "speed")]
+        reference: bool,
         /// Shape library directory.
         #[arg(long)]
         library: Option<PathBuf>,

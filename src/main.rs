@@ -18,7 +18,13 @@ fn main() -> ExitCode {
     });
     let result = match command {
         cli::Command::Ui(a) => commands::ui::ui(a),
-        cli::Command::Presets { speed, library } => {
+        cli::Command::Presets {
+            reference: true, ..
+        } => {
+            print!("{}", grainlab::io::preset::reference::markdown());
+            Ok(())
+        }
+        cli::Command::Presets { speed, library, .. } => {
             commands::presets::presets(speed, library.as_deref())
         }
         cli::Command::Accuracy {

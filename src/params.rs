@@ -6,7 +6,17 @@ use crate::error::InputError;
 use crate::math::{Real, Vec2};
 
 /// How the mass, centroid and polar inertia of a clump are computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum MassModel {
     /// `m = rho·t·A_union`, centroid and inertia of the union of the member
@@ -62,7 +72,17 @@ pub enum TimeStep {
 }
 
 /// Which bound on the critical time step (docs/physics.md §1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum DtMode {
     /// Per clump: `tc = min(sqrt(m/K_t), sqrt(I/K_r))` (the paper's fix).

@@ -1,5 +1,7 @@
-//! Contract: `docs/reference/outputs.md` says what a run writes, and cannot
-//! drift from it. Its `history.csv` table lists the writer's columns, in
+//! Contract: the reference documents cannot drift from the code.
+//! `docs/reference/presets.md` is exactly what `grainlab presets
+//! --reference` prints (generated from the preset structs).
+//! `docs/reference/outputs.md` says what a run writes. Its `history.csv` table lists the writer's columns, in
 //! the writer's order; its `summary.json` tables name every key of a real
 //! summary, of each stage result and of the liquefaction record, and no
 //! key the writer does not write.
@@ -103,5 +105,16 @@ max_cycles = 1
         keys(&summary["liquefaction"]),
         documented(&doc, "`liquefaction`:"),
         "the liquefaction record's keys"
+    );
+}
+
+#[test]
+fn the_preset_reference_is_the_generated_one() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/reference/presets.md");
+    let committed = std::fs::read_to_string(path).unwrap();
+    let generated = grainlab::io::preset::reference::markdown();
+    assert!(
+        committed == generated,
+        "docs/reference/presets.md is stale: regenerate it with\n  grainlab presets --reference > docs/reference/presets.md"
     );
 }

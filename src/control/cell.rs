@@ -8,7 +8,17 @@ use crate::math::Real;
 use crate::model::{AxisDrive, Cell, CellDrive, CellServo};
 
 /// How undrained shear deforms the sample.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum ShearMode {
     /// Compress one axis, extend the other (the paper's biaxial mode;

@@ -13,7 +13,9 @@ use std::f64::consts::{PI, TAU};
 use std::sync::OnceLock;
 
 /// How converted grains are oriented.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Orientation {
     /// Uniform in [0, 360°).

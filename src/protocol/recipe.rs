@@ -34,7 +34,17 @@ pub const CONVERT_SHRINK: Real = 0.6;
 pub const CONVERT_GROW_STEPS: u32 = 8;
 
 /// What bounds a sample.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Boundary {
     /// Four walls (the paper's box).

@@ -6,6 +6,7 @@
 //! ([`crate::protocol::recipe`]).
 
 mod builtin;
+pub mod reference;
 pub mod sections;
 
 pub use builtin::{shipped, BUILTIN, DEFAULT_PRESET};
@@ -25,7 +26,7 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// A preset file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Preset {
     /// Title.
@@ -33,7 +34,8 @@ pub struct Preset {
     /// What it is for.
     #[serde(default)]
     pub description: String,
-    /// Seed of every random choice (sizes, placement, shapes, rotations).
+    /// Seed of every random choice (sizes, placement, shapes, rotations),
+    /// 0 to 2⁶⁴ − 1. Default 1.
     #[serde(default = "one")]
     pub seed: u64,
     /// The sample.

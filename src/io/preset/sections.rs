@@ -15,27 +15,27 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// The sample.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SampleSpec {
     /// Material key of the shape library, or `circles`.
     pub material: String,
-    /// Width (m). Default 5 mm (paper).
+    /// Width (m), > 0 and at least 4 largest diameters. Default 5 mm (paper).
     pub width: Real,
-    /// Height (m). Default 5 mm.
+    /// Height (m), > 0 and at least 4 largest diameters. Default 5 mm.
     pub height: Real,
-    /// Area-weighted D50 (m). Default 0.4 mm.
+    /// Area-weighted D50 (m), between `d_min` and `d_max`. Default 0.4 mm.
     pub d50: Real,
-    /// D60/D10. Default 1.5.
+    /// Uniformity coefficient D60/D10, (1, 10). Default 1.5.
     pub cu: Real,
-    /// Smallest diameter (m). Default 0.2 mm.
+    /// Smallest diameter (m), > 0. Default 0.2 mm.
     pub d_min: Real,
-    /// Largest diameter (m). Default 0.5 mm.
+    /// Largest diameter (m), > 0. Default 0.5 mm (paper).
     pub d_max: Real,
     /// Grain orientation: `random`, or `{ fixed = radians }`.
     pub orientation: Orientation,
     /// Inset of the interior window where `e_interior` is measured, from
-    /// every wall, in D50 of the grains, ≥ 0. Default 2.
+    /// every wall, in D50 of the grains, [0, 20]. Default 2.
     pub interior_inset: Real,
     /// `"walls"` (the paper's box) or `"periodic"` (a periodic cell of
     /// the same size, no walls; not with pluviation). Default walls.
@@ -81,7 +81,7 @@ impl SampleSpec {
 /// Viscous normal damping: `{ beta = … }` (fraction of critical) or
 /// `{ gamma_n = … }` (force `−m_eff·γ_n·v_n`, 1/s, the LAMMPS convention).
 /// Default: none.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DampingSpec {
     /// Fraction of critical, [0, 1).
@@ -95,7 +95,7 @@ pub struct DampingSpec {
 /// The time step: `{ factor = …, mode = "clump" | "disk" }` of the
 /// critical step, or `{ fixed = … }` seconds. Default: factor 0.8 of the
 /// per-clump bound.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DtSpec {
     /// Fraction of the critical step, (0, 4]. Default 0.8.
@@ -110,28 +110,28 @@ pub struct DtSpec {
 }
 
 /// Engine parameters (docs/physics.md §1 defaults, from [`Params::default`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct EngineSpec {
-    /// Normal stiffness (N/m).
+    /// Normal contact stiffness k_n (N/m), > 0. Default 1e8.
     pub kn: Real,
-    /// k_s / k_n, [0, 10].
+    /// Shear stiffness over normal, k_s / k_n, [0, 10]. Default 0.5.
     pub ks_ratio: Real,
-    /// Friction coefficient.
+    /// Coulomb friction coefficient μ, ≥ 0. Default 0.25 (paper: 14°).
     pub mu: Real,
-    /// k_wall / k_n, (0, 10].
+    /// Wall stiffness over grain stiffness, k_wall / k_n, (0, 10]. Default 0.1 (paper).
     pub k_wall_ratio: Real,
-    /// Local damping.
+    /// Local (Cundall) damping α, [0, 1); 0 turns it off. Default 0.7.
     pub local_damping: Real,
-    /// Viscous normal damping.
+    /// Viscous normal damping (an inline table). Default none.
     pub damping: DampingSpec,
-    /// Density (kg/m³).
+    /// Grain density (kg/m³), > 0. Default 2650 (quartz).
     pub density: Real,
-    /// Time step.
+    /// Time step (an inline table). Default 0.8 of the per-clump critical step.
     pub dt: DtSpec,
-    /// `exact` or `paper`.
+    /// Mass properties: `exact` (of the disk union) or the paper's Eq. 1 `paper`. Default exact.
     pub mass_model: MassModel,
-    /// Threads.
+    /// Threads of the step, 1 to 1024; results are the same bits on any count. Default 1.
     pub threads: usize,
 }
 
@@ -225,15 +225,15 @@ impl EngineSpec {
 }
 
 /// How the sample is prepared (docs/physics.md §5).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PreparationSpec {
     /// Dry pluviation: a suspended cloud settles under gravity.
     Pluviation {
-        /// Local damping while falling. Default 0.3.
+        /// Local damping while falling, [0, 1). Default 0.3.
         #[serde(default = "fall_damping")]
         damping: Real,
-        /// Settled below this unbalanced-force ratio. Default 1e-2.
+        /// Settled below this unbalanced-force ratio, (0, 1). Default 1e-2.
         #[serde(default = "fall_ubf")]
         ubf: Real,
     },
@@ -244,18 +244,18 @@ pub enum PreparationSpec {
         /// Void ratio of the circle assembly, [0.2, 1]. Default 0.3 (paper).
         #[serde(default = "initial_void_ratio")]
         initial_void_ratio: Real,
-        /// Aimed at. Default 0.245 (paper).
+        /// The void ratio aimed at, (0, 2). Default 0.245 (paper).
         #[serde(default = "target_void_ratio")]
         target_void_ratio: Real,
-        /// Unloading stress (Pa). Default 5 kPa.
+        /// Unloading stress of the cycles (Pa), in (0, p0). Default 5 kPa.
         #[serde(default = "unload")]
         unload: Real,
-        /// Most unload/reload cycles. Default 10.
+        /// Most unload/reload cycles, ≥ 0. Default 10.
         #[serde(default = "max_cycles")]
         max_cycles: u32,
         /// Friction-controlled compaction: the friction coefficient while
-        /// compacting, restored afterwards (a documented deviation; absent:
-        /// the paper's compaction).
+        /// compacting, restored afterwards, [0, 10) (a documented deviation;
+        /// absent: the sample's friction throughout).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         mu_prep: Option<Real>,
         /// Lower the friction by this factor at each equilibrium above the
@@ -359,20 +359,21 @@ impl PreparationSpec {
 
 /// Isotropic consolidation: the fields of a `consolidate` stage, plus
 /// stepping by hand.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ConsolidationSpec {
-    /// Target p0' (Pa). Default 40 kPa.
+    /// Target p0' (Pa), > 0. Default 40 kPa (paper).
     pub p0: Real,
-    /// Load increment (Pa); 0: at once.
+    /// Load increment (Pa), in [0, p0]; 0: at once. Default 0.
     pub increment: Real,
-    /// Pause at each increment for the user (the console).
+    /// Wait for the user before each increment (the console's `i`;
+    /// headless runs go on by themselves). Default false.
     pub by_hand: bool,
-    /// Both wall stresses within this fraction. Default 0.01.
+    /// Both wall stresses within this fraction of the target, (0, 0.5). Default 0.01.
     pub tolerance: Real,
-    /// Unbalanced-force ratio below this. Default 1e-3.
+    /// And the unbalanced-force ratio below this, (0, 1). Default 1e-3.
     pub ubf: Real,
-    /// Largest wall speed (m/s). Default 0.02.
+    /// Largest wall speed (m/s), > 0. Default 0.02.
     pub max_speed: Real,
 }
 
@@ -405,10 +406,10 @@ impl ConsolidationSpec {
 }
 
 /// Outputs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct OutputSpec {
-    /// Steps between history rows. Default 1000.
+    /// Steps between history rows, ≥ 1. Default 1000.
     pub record_every: u64,
     /// Write `sample.svg` with force chains. Default true.
     pub svg: bool,

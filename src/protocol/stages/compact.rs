@@ -25,7 +25,7 @@ use crate::protocol::run::RunError;
 use serde::{Deserialize, Serialize};
 
 /// The compaction stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Compact {
     /// Stress (Pa), > 0. Default 40 kPa.
@@ -57,7 +57,9 @@ pub struct Compact {
 }
 
 /// Which void ratio a target is stated on.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Measure {
     /// Over the whole box.

@@ -12,7 +12,7 @@ use crate::protocol::run::RunError;
 use serde::{Deserialize, Serialize};
 
 /// The consolidation stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Consolidate {
     /// Target stress p0' (Pa), > 0. Default 40 kPa (paper).

@@ -12,7 +12,7 @@ use crate::protocol::run::RunError;
 use serde::{Deserialize, Serialize};
 
 /// The conversion stage: no parameters.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Convert {}
 

@@ -14,7 +14,7 @@ use crate::protocol::run::{Liquefaction, RunError};
 use serde::{Deserialize, Serialize};
 
 /// The cyclic stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Cyclic {
     /// Cyclic stress ratio `τ_cyc/p0'`, (0, 2]. Default 0.16 (the paper's Fig. 9b).

@@ -11,7 +11,7 @@ use crate::protocol::run::RunError;
 use serde::{Deserialize, Serialize};
 
 /// The growth stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Grow {
     /// Starting scale, (0, 1]. Default 0.7.

@@ -115,7 +115,7 @@ fn mismatch(name: &str) -> RunError {
 macro_rules! stages {
     ($( $(#[$doc:meta])* $variant:ident($ty:ty), )*) => {
         /// One stage of a run, as a preset writes it (`kind = "…"`).
-        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+        #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
         #[serde(tag = "kind", rename_all = "snake_case")]
         pub enum StageSpec {
             $( $(#[$doc])* $variant($ty), )*

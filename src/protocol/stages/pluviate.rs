@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 pub const GRAVITY: Real = 9.81;
 
 /// The pluviation stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Pluviate {
     /// Sample height kept (m). Default 5 mm.

@@ -12,7 +12,7 @@ use crate::protocol::run::RunError;
 use serde::{Deserialize, Serialize};
 
 /// The relaxation stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Relax {
     /// Done when the unbalanced-force ratio is below this, (0, 1).

@@ -15,7 +15,9 @@ use crate::protocol::run::RunError;
 use serde::{Deserialize, Serialize};
 
 /// Which way the sample is sheared.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Direction {
     /// Vertical compression: `σ_y > σ_x`, `q > 0`.
@@ -36,7 +38,7 @@ impl Direction {
 }
 
 /// The undrained monotonic stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Undrained {
     /// `compression` or `extension`. Default compression.
