@@ -38,6 +38,13 @@ def spearman(x, y):
 
 print("| preparation | material | AF % | points | CRR(N=15) | 95 % interval | undrained peak q/p0' | PT p'/p0' |")
 print("|---|---|---|---|---|---|---|---|")
+def interval(r):
+    """The 95 % interval, or why crr.csv gives none."""
+    if r.get("CRR15_lo"):
+        return f"{float(r['CRR15_lo']):.3f}–{float(r['CRR15_hi']):.3f}"
+    return r.get("CRR15_interval", "none")
+
+
 for prep in ["pluviation", "compaction", "compaction_cycles"]:
     xs, ys = [], []
     for r in sorted((r for r in rows if r["preparation"] == prep), key=lambda r: af.get(r["material"], 0)):
@@ -46,7 +53,7 @@ for prep in ["pluviation", "compaction", "compaction_cycles"]:
         if r["CRR15"]:
             xs.append(a)
             ys.append(float(r["CRR15"]))
-            print(f"| {prep} | {r['material']} | {a:.1f} | {r['points']} | {float(r['CRR15']):.3f} | {float(r['CRR15_lo']):.3f}–{float(r['CRR15_hi']):.3f} | {und} |")
+            print(f"| {prep} | {r['material']} | {a:.1f} | {r['points']} | {float(r['CRR15']):.3f} | {interval(r)} | {und} |")
         else:
             print(f"| {prep} | {r['material']} | {a:.1f} | {r['points']} | no fit (fewer than two distinct N) | | {und} |")
     if len(xs) >= 3:

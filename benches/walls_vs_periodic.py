@@ -40,7 +40,7 @@ for arg in args:
         liq = sum(r["criterion"] != "none" for r in mine)
         flow = sum(r["criterion"] != "none" and float(r["N"]) <= 0.5 for r in mine)
         c = crr.get((material, prep))
-        fit = (c["points"], f"{float(c['CRR15']):.3f}", f"{float(c['CRR15_lo']):.3f}–{float(c['CRR15_hi']):.3f}") \
+        fit = (c["points"], f"{float(c['CRR15']):.3f}", (f"{float(c['CRR15_lo']):.3f}–{float(c['CRR15_hi']):.3f}" if c.get("CRR15_lo") else c.get("CRR15_interval", "none"))) \
             if c and c["CRR15"] not in ("", "nan", "NaN") else (c["points"] if c else "0", "—", "—")
         g = "/".join(str(x) for x in sorted(grains))
         print(f"| {material} | {label}, {prep} | {g} | {mean(0):.3f} | {mean(1):.3f} | {mean(2):.2f} | "

@@ -1,6 +1,32 @@
 //! The `grainlab` binary: parse arguments, hand off, map errors to exit
 //! codes (2: bad input, 1: the run failed).
 
+/// `println!` that a closed standard output (`grainlab … | head -1`)
+/// cannot turn into a panic: the line is dropped and the command goes on,
+/// so a run still writes its outputs and ends as it would.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
+/// `print!` the same way ([`say`]).
+macro_rules! say_part {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($t)*);
+    }};
+}
+
+/// `eprintln!` the same way, for a closed standard error.
+macro_rules! note {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
 mod cli;
 mod commands;
 
@@ -21,7 +47,7 @@ fn main() -> ExitCode {
         cli::Command::Presets {
             reference: true, ..
         } => {
-            print!("{}", grainlab::io::preset::reference::markdown());
+            say_part!("{}", grainlab::io::preset::reference::markdown());
             Ok(())
         }
         cli::Command::Presets { speed, library, .. } => {
@@ -63,15 +89,15 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Fail::Input(msg)) => {
-            eprintln!("grainlab: {msg}");
+            note!("grainlab: {msg}");
             ExitCode::from(2)
         }
         Err(Fail::Run(msg)) => {
-            eprintln!("grainlab: {msg}");
+            note!("grainlab: {msg}");
             ExitCode::from(1)
         }
         Err(Fail::Interrupted(msg)) => {
-            eprintln!("grainlab: {msg}");
+            note!("grainlab: {msg}");
             ExitCode::from(130)
         }
     }

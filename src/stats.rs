@@ -77,12 +77,28 @@ pub struct Resistance {
     pub fit: PowerLaw,
     /// `a·15^(−b)`.
     pub crr: Real,
-    /// 2.5 % percentile of the bootstrap CRRs.
-    pub lo: Real,
-    /// 97.5 % percentile.
-    pub hi: Real,
+    /// The 2.5 % and 97.5 % percentiles of the bootstrap CRRs, or why no
+    /// interval can be estimated ([`interval_needs`]).
+    pub interval: Result<(Real, Real), &'static str>,
     /// Points fitted.
     pub points: usize,
+}
+
+/// Why the points cannot give a bootstrap interval: fewer than three
+/// points, or fewer than three distinct N (every resample of two clusters
+/// of N refits nearly the same line, so the interval would look narrow
+/// only because the clusters pin it); `None` when they can.
+pub fn interval_needs(points: &[(Real, Real)]) -> Option<&'static str> {
+    let mut n: Vec<Real> = points.iter().map(|p| p.0).collect();
+    n.sort_by(Real::total_cmp);
+    n.dedup();
+    if points.len() < 3 {
+        Some("fewer than 3 liquefied runs")
+    } else if n.len() < 3 {
+        Some("fewer than 3 distinct N")
+    } else {
+        None
+    }
 }
 
 /// The CRR at N = 15 of `(N, CSR)` points of liquefied runs, with a
@@ -90,6 +106,14 @@ pub struct Resistance {
 /// resamples without two distinct N are drawn again).
 pub fn resistance(points: &[(Real, Real)], seed: u64) -> Option<Resistance> {
     let fit = fit_power_law(points)?;
+    if let Some(why) = interval_needs(points) {
+        return Some(Resistance {
+            fit,
+            crr: fit.csr_at(CRR_CYCLES),
+            interval: Err(why),
+            points: points.len(),
+        });
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut crrs = Vec::with_capacity(BOOTSTRAP);
     let mut sample = Vec::with_capacity(points.len());
@@ -109,8 +133,7 @@ pub fn resistance(points: &[(Real, Real)], seed: u64) -> Option<Resistance> {
     Some(Resistance {
         fit,
         crr: fit.csr_at(CRR_CYCLES),
-        lo: q(0.025),
-        hi: q(0.975),
+        interval: Ok((q(0.025), q(0.975))),
         points: points.len(),
     })
 }
@@ -170,10 +193,24 @@ mod tests {
         assert!((r.fit.a - 0.3).abs() < 1e-12 && (r.fit.b - 0.25).abs() < 1e-12);
         let crr = 0.3 * 15f64.powf(-0.25);
         assert!((r.crr - crr).abs() < 1e-12);
+        let (lo, hi) = r.interval.unwrap();
         assert!(
-            (r.lo - crr).abs() < 1e-12 && (r.hi - crr).abs() < 1e-12,
+            (lo - crr).abs() < 1e-12 && (hi - crr).abs() < 1e-12,
             "{r:?}"
         );
+    }
+
+    /// Two liquefied runs, or runs at two N only, give a fit but no
+    /// interval, and say why rather than a zero-width one.
+    #[test]
+    fn too_few_points_or_n_say_so() {
+        let two = [(2.0, 0.1), (10.0, 0.05)];
+        let r = resistance(&two, 1).unwrap();
+        assert_eq!(r.interval, Err("fewer than 3 liquefied runs"));
+        let clusters = [(0.5, 0.1), (0.5, 0.12), (0.5, 0.2), (12.5, 0.03)];
+        let r = resistance(&clusters, 1).unwrap();
+        assert_eq!(r.interval, Err("fewer than 3 distinct N"));
+        assert!(r.crr > 0.0);
     }
 
     #[test]
@@ -187,8 +224,9 @@ mod tests {
             })
             .collect();
         let r = resistance(&pts, 7).unwrap();
-        assert!(r.lo < r.crr && r.crr < r.hi, "{r:?}");
-        assert!(r.hi - r.lo < 0.2 * r.crr, "{r:?}");
+        let (lo, hi) = r.interval.unwrap();
+        assert!(lo < r.crr && r.crr < hi, "{r:?}");
+        assert!(hi - lo < 0.2 * r.crr, "{r:?}");
         assert_eq!(r, resistance(&pts, 7).unwrap(), "seeded: the same interval");
     }
 

@@ -174,6 +174,66 @@ fn resume_refuses_an_edited_a_foreign_and_a_truncated_checkpoint() {
     std::fs::write(&ck, &good[..good.len() / 2]).unwrap();
     let e = refused(&["resume", o]);
     assert!(e.contains("not a grainlab checkpoint"), "{e}");
+    // A valid checksum over a body no run can hold: the file and the field.
+    let mut body = serde_json::to_value(small_run().checkpoint()).unwrap();
+    body["sim"]["dt"] = (-3.8e-7).into();
+    std::fs::write(
+        &ck,
+        checkpoint_file::wrap(&serde_json::to_string(&body).unwrap()),
+    )
+    .unwrap();
+    let e = refused(&["resume", o]);
+    assert!(
+        e.contains("checkpoint.json") && e.contains("checkpoint.sim.dt"),
+        "the file and the field: {e}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Bad input leaves nothing behind: an unknown material makes no run
+/// directory, `resume` of a directory that is not there creates none, and
+/// NaN anywhere in a preset or contacts too soft for its stress are input
+/// errors (exit code 2) naming the field.
+#[test]
+fn bad_input_leaves_no_directory_and_names_the_field() {
+    let d = dir("bad_input");
+    let preset = d.join("p.toml");
+    let base = "name = \"bad\"\n[sample]\nmaterial = \"circles\"\n[preparation]\nmethod = \"compaction\"\n";
+    std::fs::write(&preset, base.replace("circles", "no_such_sand")).unwrap();
+    let out = d.join("out");
+    let e = refused(&[
+        "run",
+        preset.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(e.contains("no_such_sand"), "{e}");
+    assert!(!out.exists(), "no directory for a run that never started");
+    let missing = d.join("missing");
+    let e = refused(&["resume", missing.to_str().unwrap()]);
+    assert!(e.contains("no such run directory"), "{e}");
+    assert!(!missing.exists(), "resume creates nothing");
+    for (edit, field) in [
+        (
+            "[sample]\norientation = { fixed = nan }",
+            "sample.orientation.fixed = NaN: must be finite",
+        ),
+        (
+            "[engine]\nkn = 1e-30\n[sample]",
+            "engine.kn = 1e-30: too soft",
+        ),
+    ] {
+        let text = base.replacen("[sample]", edit, 1);
+        std::fs::write(&preset, text).unwrap();
+        let e = refused(&[
+            "run",
+            preset.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(e.contains("p.toml:") && e.contains(field), "{field}: {e}");
+        assert!(!out.exists());
+    }
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -453,6 +513,22 @@ fn outlines_are_judged_alike_at_every_scale_and_size() {
         .collect();
     let o = Outline::new(circle).unwrap();
     assert!((o.area() - std::f64::consts::PI).abs() < 1e-6);
+    // 100,000 points of a concave grain: described (rotating calipers) and
+    // fitted (banded containment) like any other outline; once a scan of
+    // the hull per edge and of every edge per query, ~50 s.
+    let n = 100_000;
+    let grain: Vec<Vec2> = (0..n)
+        .map(|k| {
+            let t = k as f64 / n as f64 * std::f64::consts::TAU;
+            let r = 1.0 + 0.2 * (3.0 * t).cos() + 0.05 * (17.0 * t).sin();
+            Vec2::new(r * t.cos(), 0.7 * r * t.sin())
+        })
+        .collect();
+    let o = Outline::new(grain).unwrap();
+    let d = grainlab::shapes::descriptors::describe(&o);
+    assert!(d.aspect_ratio > 1.3 && d.aspect_ratio < 1.5, "{d:?}");
+    let fit = grainlab::shapes::fit::fit(&o, &grainlab::shapes::fit::FitParams::default());
+    assert!(fit.coverage > 0.95, "coverage {}", fit.coverage);
 }
 
 #[test]

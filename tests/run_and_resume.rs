@@ -6,6 +6,9 @@
 //! * A run stopped at any step and resumed from its checkpoint ends
 //!   bit-identical to the uninterrupted run, in the library and through
 //!   `grainlab resume`.
+//! * `--quiet` drops the progress, not the result line.
+//! * A finished run leaves no checkpoint behind, and `grainlab resume` of
+//!   it says so, exits 0 and changes no file.
 
 mod common;
 
@@ -101,6 +104,11 @@ fn run_writes_its_outputs_and_resume_reproduces_them() {
         .output()
         .unwrap();
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let said = String::from_utf8_lossy(&r.stdout);
+    assert!(
+        said.contains("steps in") && said.contains("wrote"),
+        "--quiet drops the progress, not the result line: {said:?}"
+    );
     for f in [
         "history.csv",
         "summary.json",
@@ -110,10 +118,13 @@ fn run_writes_its_outputs_and_resume_reproduces_them() {
         "sample.svg",
         "final.vtk",
         "preset.toml",
-        "checkpoint.json",
     ] {
         assert!(out.join(f).exists(), "missing {f}");
     }
+    assert!(
+        !out.join("checkpoint.json").exists(),
+        "a finished run leaves no checkpoint for a resume to go back to"
+    );
     let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
     assert_eq!(
         history.lines().next().unwrap(),
@@ -136,7 +147,47 @@ fn run_writes_its_outputs_and_resume_reproduces_them() {
         "force chains drawn"
     );
 
-    // Resume from the last checkpoint: the same end, bit for bit.
+    // Resume of the finished run: it says so and touches nothing.
+    let files = |dir: &Path| {
+        let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap())
+            .map(|e| {
+                (
+                    e.file_name().to_string_lossy().to_string(),
+                    std::fs::read(e.path()).unwrap(),
+                )
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    let before = files(&out);
+    let r = Command::new(exe)
+        .args(["resume", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(
+        String::from_utf8_lossy(&r.stdout).contains("the run is finished"),
+        "{}",
+        String::from_utf8_lossy(&r.stdout)
+    );
+    assert!(
+        files(&out) == before,
+        "resume of a finished run changed its files"
+    );
+
+    // Resume from a checkpoint in the middle of the run, as an interrupted
+    // run leaves one: the same end, bit for bit.
+    let mut mid = build();
+    mid.advance(20_000).unwrap();
+    std::fs::write(
+        out.join("checkpoint.json"),
+        grainlab::io::checkpoint_file::to_string(&mid),
+    )
+    .unwrap();
+    std::fs::remove_file(out.join("summary.json")).unwrap();
     let first_state = std::fs::read_to_string(out.join("final_state.json")).unwrap();
     let first_packing = std::fs::read_to_string(out.join("final_packing.csv")).unwrap();
     let r = Command::new(exe)

@@ -134,3 +134,31 @@ fn loader_names_the_grain_with_a_wrong_area() {
         "{e}"
     );
 }
+
+/// A file with no grains, a disk of radius 1e308 or a disk far outside its
+/// outline is refused on load, naming the file and the grain (once, a file
+/// with no grains panicked when a sample drew from it).
+#[test]
+fn loader_refuses_no_grains_and_disks_far_off() {
+    let text = std::fs::read_to_string(lib().join("ottawa_rounded.toml")).unwrap();
+    let dir = std::env::temp_dir().join(format!("grainlab-lib-far-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("ottawa_rounded.toml");
+    type Edit = fn(&mut MaterialFile);
+    let edits: [(&str, Edit); 3] = [
+        ("no grains", |f| f.grains.clear()),
+        ("disk 0", |f| f.grains[2].disks[0][2] = 1e308),
+        ("disk 0", |f| f.grains[2].disks[0][0] = 50.0),
+    ];
+    for (want, edit) in edits {
+        let mut f: MaterialFile = toml::from_str(&text).unwrap();
+        edit(&mut f);
+        f.write(&path).unwrap();
+        let e = load(&dir, "ottawa_rounded").unwrap_err().to_string();
+        assert!(
+            e.contains(want) && e.contains("ottawa_rounded.toml"),
+            "{want}: {e}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

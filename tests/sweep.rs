@@ -147,7 +147,7 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
     }
     let crr = std::fs::read_to_string(whole.join("crr.csv")).unwrap();
     assert!(
-        crr.starts_with("material,preparation,points,a,b,CRR15,CRR15_lo,CRR15_hi,undrained_tests,peak_q_p0,pt_p_p0"),
+        crr.starts_with("material,preparation,points,a,b,CRR15,CRR15_lo,CRR15_hi,CRR15_interval,undrained_tests,peak_q_p0,pt_p_p0"),
         "{crr}"
     );
     assert_eq!(crr.lines().count(), 2, "one curve: {crr}");
@@ -306,6 +306,11 @@ fn an_interrupted_sweep_goes_on_when_rerun() {
     );
     assert_eq!(code, Some(130), "{err}");
     assert!(err.contains("rerun the same command"), "{err}");
+    // Interrupted is not failed.
+    assert!(
+        err.contains("jobs interrupted or not begun, 0 failed"),
+        "{err}"
+    );
     let partial = std::fs::read_to_string(out.join("csr_n.csv")).unwrap();
     let again = grainlab(
         &args(&out)[..6]

@@ -141,10 +141,10 @@ pub fn study(opts: &Options) -> Result<Study, AccuracyError> {
             );
         }
         if opts.verbose {
-            eprintln!(
+            crate::io::output::note(format_args!(
                 "clumps: {budget} disks: uncovered {:.4}, e {:.4}, R_u {:.3} after {} cycles, {:.1} s (fit {fit_s:.1} s)",
                 shape.0, macro_.0, macro_.1, macro_.2, macro_.3
-            );
+            ));
         }
         results.push((budget, used, shape, macro_));
     }

@@ -59,10 +59,10 @@ pub fn study(opts: &Options) -> Result<Study, AccuracyError> {
     for &i in rates {
         let r = cycle(&start, i, cycles)?;
         if opts.verbose {
-            eprintln!(
+            crate::io::output::note(format_args!(
                 "rate: I = {i:e}: p' at reversals {:?}, R_u {:.3}, {:.1} s",
                 r.0, r.1, r.2
-            );
+            ));
         }
         out.push((i, r));
     }

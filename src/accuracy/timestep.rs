@@ -93,7 +93,7 @@ fn consolidate(start: &Start, ts: TimeStep) -> Result<(f64, f64, f64), AccuracyE
 pub fn study(opts: &Options) -> Result<Study, AccuracyError> {
     let (start, prep) = sample::pluviated(opts)?;
     if opts.verbose {
-        eprintln!("timestep: pluviated in {prep:.1} s");
+        crate::io::output::note(format_args!("timestep: pluviated in {prep:.1} s"));
     }
     let auto = |factor, mode| TimeStep::Auto { factor, mode };
     let (e_ref, p_ref, w_ref) = consolidate(&start, auto(0.05, DtMode::Clump))?;
@@ -127,9 +127,9 @@ pub fn study(opts: &Options) -> Result<Study, AccuracyError> {
             }
         };
         if opts.verbose {
-            eprintln!(
+            crate::io::output::note(format_args!(
                 "timestep: {name} {f}: collision {dur:.2e}/{rest:.2e}, e {e:.5}, {wall:.1} s"
-            );
+            ));
         }
         rows.push(Row {
             setting: format!("{name} {f}"),

@@ -43,8 +43,8 @@ pub fn accuracy(
     report::write(out, &studies, &header)
         .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))?;
     for s in &studies {
-        println!("{}", report::markdown(s));
+        say!("{}", report::markdown(s));
     }
-    println!("{header} Report: {}", out.join("accuracy.md").display());
+    say!("{header} Report: {}", out.join("accuracy.md").display());
     Ok(())
 }

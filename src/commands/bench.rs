@@ -26,23 +26,25 @@ pub fn bench(
         let c =
             bench::compare(packing, &cell_packing, steps, warmup, threads, SLICES).map_err(fail)?;
         if json {
-            println!("{}", serde_json::to_string(&c).expect("report serialises"));
+            say!("{}", serde_json::to_string(&c).expect("report serialises"));
         } else {
-            println!("{}\n", text(&c.walls));
-            println!("{}\n", text(&c.periodic));
-            println!(
+            say!("{}\n", text(&c.walls));
+            say!("{}\n", text(&c.periodic));
+            say!(
                 "periodic / walls, ns per grain-step: {:.3} over all steps, median {:.3} \
                  over {} alternating slices",
-                c.ratio, c.median_slice_ratio, c.slices
+                c.ratio,
+                c.median_slice_ratio,
+                c.slices
             );
         }
         return Ok(());
     }
     let r = bench::run(packing, steps, warmup, threads, Boundary::Walls).map_err(fail)?;
     if json {
-        println!("{}", serde_json::to_string(&r).expect("report serialises"));
+        say!("{}", serde_json::to_string(&r).expect("report serialises"));
     } else {
-        println!("{}", text(&r));
+        say!("{}", text(&r));
     }
     Ok(())
 }

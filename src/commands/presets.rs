@@ -9,10 +9,8 @@ pub fn presets(speed: Option<f64>, library: Option<&Path>) -> Result<(), Fail> {
     use grainlab::io::preset::{Preset, BUILTIN};
     use grainlab::protocol::{Status, Subsystems};
     let lib = library::library_dir(library)?;
-    println!(
-        "Headless, no preset renders or copies force chains; the console does, while shown.\n"
-    );
-    println!(
+    say!("Headless, no preset renders or copies force chains; the console does, while shown.\n");
+    say!(
         "| preset | grains | disks | builds (headless) |{}",
         if speed.is_some() {
             " steps/s | grain-steps/s |"
@@ -20,7 +18,7 @@ pub fn presets(speed: Option<f64>, library: Option<&Path>) -> Result<(), Fail> {
             ""
         }
     );
-    println!(
+    say!(
         "|---|---|---|---|{}",
         if speed.is_some() { "---|---|" } else { "" }
     );
@@ -51,7 +49,7 @@ pub fn presets(speed: Option<f64>, library: Option<&Path>) -> Result<(), Fail> {
             let secs = t.elapsed().as_secs_f64();
             line += &format!(" {:.0} | {:.3e} |", steps as f64 / secs, grain_steps / secs);
         }
-        println!("{line}");
+        say!("{line}");
     }
     Ok(())
 }

@@ -17,9 +17,11 @@ pub fn run(preset_path: &Path, out: &Path, options: &RunOptions) -> Result<(), F
     let (mut preset, preset_dir) = Preset::open(preset_path)?;
     preset.allow_large(options.allow_large);
     let lib = library::library_dir(options.library.as_deref())?;
+    // Built before the directory is touched: bad input (an unknown
+    // material, a missing packing) leaves no directory behind.
+    let run = preset.build(&lib, &preset_dir)?;
     let _lock = dir_lock::lock(out, "grainlab run")?;
     run_dir::clear(out).map_err(Fail::Run)?;
-    let run = preset.build(&lib, &preset_dir)?;
     let text = preset
         .source_text()
         .expect("a preset read from text keeps it");
@@ -39,6 +41,22 @@ pub fn resume(dir: &Path, options: &RunOptions) -> Result<(), Fail> {
     use grainlab::io::checkpoint_file;
     use grainlab::io::preset::Preset;
     use grainlab::protocol::Run;
+    // Nothing is created for a directory that is not there.
+    if !dir.is_dir() {
+        return Err(Fail::Input(format!(
+            "{}: no such run directory",
+            dir.display()
+        )));
+    }
+    // A finished run is left as it is, its outputs and lock untouched (a
+    // run writing into the directory removes its summary first).
+    if summary_status(dir).as_deref() == Some("finished") {
+        say!(
+            "{}: the run is finished (summary.json says so); nothing to resume",
+            dir.display()
+        );
+        return Ok(());
+    }
     let _lock = dir_lock::lock(dir, "grainlab resume")?;
     let preset = Preset::read(&dir.join("preset.toml"))?;
     let lib = library::library_dir(options.library.as_deref())?;
@@ -51,14 +69,23 @@ pub fn resume(dir: &Path, options: &RunOptions) -> Result<(), Fail> {
     }
     let loaded = checkpoint_file::read(&ck)?;
     if loaded.written_by != env!("CARGO_PKG_VERSION") {
-        eprintln!(
+        note!(
             "note: {} was written by grainlab {}; this is {}",
             ck.display(),
             loaded.written_by,
             env!("CARGO_PKG_VERSION")
         );
     }
-    let run = Run::restore(loaded.checkpoint, preset.material(&lib)?)?;
+    // A body that passes its checksum but holds what no run can is refused
+    // naming the file as well as the field.
+    let run = Run::restore(loaded.checkpoint, preset.material(&lib)?).map_err(|e| match e {
+        grainlab::InputError::File { .. } => e,
+        other => grainlab::InputError::File {
+            path: ck.clone(),
+            line: None,
+            message: other.to_string(),
+        },
+    })?;
     drive(
         run,
         &preset,
@@ -66,6 +93,13 @@ pub fn resume(dir: &Path, options: &RunOptions) -> Result<(), Fail> {
         dir,
         options,
     )
+}
+
+/// The `status` of `DIR/summary.json`, if there is a readable one.
+fn summary_status(dir: &Path) -> Option<String> {
+    let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    v.get("status")?.as_str().map(String::from)
 }
 
 /// Set by SIGINT or SIGTERM; the run stops at the end of its chunk.
@@ -148,9 +182,15 @@ fn drive(
     run_dir::write(out, &run, label, Extras::of(&preset.output)).map_err(Fail::Run)?;
     match result {
         Ok(()) => {
-            if !quiet {
-                println!("{}", ending(&run, preset, wall, out));
+            // Finished: no checkpoint is left for a later resume to go
+            // back to (final_state.json is the state at the end).
+            let ck = out.join("checkpoint.json");
+            if ck.exists() {
+                std::fs::remove_file(&ck)
+                    .map_err(|e| Fail::Run(format!("{}: {e}", ck.display())))?;
             }
+            // --quiet drops the progress, never the result.
+            say!("{}", ending(&run, preset, wall, out));
             Ok(())
         }
         Err(None) => Err(Fail::Interrupted(format!(
@@ -290,7 +330,7 @@ impl StageProgress {
         );
         // Into a log file too, where no bar is drawn.
         if self.bar.is_hidden() && !self.quiet {
-            eprintln!("{line}");
+            note!("{line}");
         } else {
             // Nothing when quiet (the bar is hidden then).
             self.bar.println(line);

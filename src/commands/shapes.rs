@@ -67,10 +67,10 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
             }
             if json {
                 for r in rows {
-                    println!("{r}");
+                    say!("{r}");
                 }
             } else {
-                println!(
+                say!(
                     "{:<20} {:>6} {:>14} {:>14} {:>10} {:>6}  {:>15}",
                     "material",
                     "grains",
@@ -81,7 +81,7 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
                     "union/outline"
                 );
                 for r in rows {
-                    println!(
+                    say!(
                         "{:<20} {:>6} {:>7.1} ({:>4.1}) {:>7.1} ({:>4.1}) {:>9.2}% {:>6.1}  {:.4}–{:.4}",
                         r["material"].as_str().unwrap_or(""),
                         r["grains"],
@@ -106,9 +106,9 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
                     f.grains.len().saturating_sub(1)
                 ))
             })?;
-            println!("{} — grain {} ({})", f.material, g.id, g.provenance);
-            print!("{}", draw::braille(g, 48));
-            println!("{}", grain_table_line(g));
+            say!("{} — grain {} ({})", f.material, g.id, g.provenance);
+            say_part!("{}", draw::braille(g, 48));
+            say!("{}", grain_table_line(g));
         }
         ShapesAction::Fit {
             outline,
@@ -161,7 +161,7 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
             write_atomic(&output, &fig.svg)
                 .and_then(|()| write_atomic_bytes(&png, &fig.png))
                 .map_err(|e| Fail::Run(format!("{}: {e}", output.display())))?;
-            println!("wrote {} and {}", output.display(), png.display());
+            say!("wrote {} and {}", output.display(), png.display());
         }
         ShapesAction::Regenerate => {
             std::fs::create_dir_all(&dir)
@@ -182,7 +182,7 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
                 }
                 file.write(&path)
                     .map_err(|e| Fail::Run(format!("{}: {e}", path.display())))?;
-                println!("wrote {} ({} grains)", path.display(), file.grains.len());
+                say!("wrote {} ({} grains)", path.display(), file.grains.len());
             }
         }
         ShapesAction::Coverage { grains, budgets } => {
@@ -191,12 +191,12 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
                     "--budgets {budgets:?}: each must be in 1..=64"
                 )));
             }
-            println!("mean coverage (%) of the first {grains} grains per material; fit / plain greedy inscribed");
-            print!("{:<20}", "material");
+            say!("mean coverage (%) of the first {grains} grains per material; fit / plain greedy inscribed");
+            say_part!("{:<20}", "material");
             for b in &budgets {
-                print!(" {:>13}", format!("{b} disks"));
+                say_part!(" {:>13}", format!("{b} disks"));
             }
-            println!();
+            say!();
             for key in library::keys() {
                 let f = library::load(&dir, key)?;
                 let outlines: Vec<Outline> = f
@@ -206,7 +206,7 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
                     .map(|g| g.outline())
                     .collect::<Result<_, _>>()
                     .map_err(|e| Fail::Input(e.to_string()))?;
-                print!("{key:<20}");
+                say_part!("{key:<20}");
                 for &b in &budgets {
                     let mean = |method| {
                         let p = FitParams {
@@ -217,13 +217,13 @@ pub fn shapes(library: Option<&Path>, action: ShapesAction) -> Result<(), Fail> 
                         outlines.iter().map(|o| fit(o, &p).coverage).sum::<f64>()
                             / outlines.len().max(1) as f64
                     };
-                    print!(
+                    say_part!(
                         " {:>6.2}/{:<6.2}",
                         100.0 * mean(Method::Optimised),
                         100.0 * mean(Method::GreedyInscribed)
                     );
                 }
-                println!();
+                say!();
             }
         }
     }
@@ -244,8 +244,8 @@ fn add_grain(
     let mut g = GrainRecord::build(0, provenance.to_string(), outline, &params);
     match into {
         None => {
-            print!("{}", draw::braille(&g, 48));
-            println!("{}", grain_table_line(&g));
+            say_part!("{}", draw::braille(&g, 48));
+            say!("{}", grain_table_line(&g));
         }
         Some(key) => {
             if key.is_empty()
@@ -275,9 +275,9 @@ fn add_grain(
                 .map_err(|e| Fail::Run(format!("{}: {e}", dir.display())))?;
             file.write(&path)
                 .map_err(|e| Fail::Run(format!("{}: {e}", path.display())))?;
-            print!("{}", draw::braille(&g, 48));
-            println!("{}", grain_table_line(&g));
-            println!("added as grain {} of {}", g.id, path.display());
+            say_part!("{}", draw::braille(&g, 48));
+            say!("{}", grain_table_line(&g));
+            say!("added as grain {} of {}", g.id, path.display());
         }
     }
     Ok(())

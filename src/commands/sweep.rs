@@ -19,7 +19,7 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
         let outcomes = sweep::collect(&dirs);
         sweep::write_results(&outcomes, &dirs[0])
             .map_err(|e| Fail::Run(format!("{}: {e}", dirs[0].display())))?;
-        println!(
+        say!(
             "merged {} runs into {}",
             outcomes.cyclic.len() + outcomes.undrained.len(),
             dirs[0].join("csr_n.csv").display()
@@ -61,7 +61,7 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let t0 = std::time::Instant::now();
     let todo = sweep::pending(&spec, &out, (shard.k, shard.n));
-    eprintln!(
+    note!(
         "{}: {todo} jobs to run into {}, {jobs} at a time",
         spec.name,
         out.display()
@@ -86,7 +86,7 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
         let elapsed = t0.elapsed().as_secs_f64();
         // Jobs differ in length, so the estimate is the mean so far.
         let eta = elapsed / k as f64 * todo.saturating_sub(k) as f64;
-        eprintln!(
+        note!(
             "[{k}/{todo}] {}: {outcome} ({} elapsed, about {} left)",
             job.key,
             minutes(elapsed),
@@ -101,7 +101,7 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
             std::process::exit(130);
         }
     });
-    let (ran, skipped, failed) = sweep::run(
+    let (ran, skipped, ended) = sweep::run(
         &spec,
         &out,
         &lib,
@@ -113,16 +113,24 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
     let outcomes = sweep::collect(std::slice::from_ref(&out));
     sweep::write_results(&outcomes, &out)
         .map_err(|e| Fail::Run(format!("{}: {e}", out.display())))?;
-    println!(
-        "{}: ran {ran} jobs ({failed} failed), skipped {skipped} finished ones, in {:.1} s; wrote {}",
+    let failed = ended.failed;
+    let stopped = if ended.stopped > 0 {
+        format!(", {} interrupted or not begun", ended.stopped)
+    } else {
+        String::new()
+    };
+    say!(
+        "{}: ran {ran} jobs ({failed} failed{stopped}), skipped {skipped} finished ones, in {:.1} s; wrote {}",
         spec.name,
         t0.elapsed().as_secs_f64(),
         out.join("csr_n.csv").display()
     );
     if STOP.load(Ordering::SeqCst) {
         return Err(Fail::Interrupted(format!(
-            "interrupted; the finished jobs are kept in {} and the results so far \
-             written; rerun the same command to run the rest",
+            "interrupted ({} jobs interrupted or not begun, {failed} failed); the finished \
+             jobs are kept in {} and the results so far written; rerun the same command \
+             to run the rest",
+            ended.stopped,
             out.display()
         )));
     }

@@ -47,7 +47,7 @@ pub fn ui(a: UiArgs) -> Result<(), Fail> {
     }
     let color = !theme::no_color_env();
     let r = console::run_on(cfg, Some(run), color).map_err(Fail::Run)?;
-    eprintln!(
+    note!(
         "grainlab console: {:.1} s, {} frames, {:.1} KB/s to the terminal; physics {:.0} steps/s over {} steps",
         r.seconds,
         r.frames,
@@ -88,7 +88,7 @@ fn bench(mut cfg: WorkerConfig, seconds: f64) -> Result<(), Fail> {
     }
     let start = run.checkpoint();
     let cycling = run.current() < run.stages().len();
-    println!(
+    say!(
         "{}: {} grains, {} at step {} after {:.1} s",
         cfg.preset.name,
         run.sim().grains().len(),
@@ -169,10 +169,10 @@ fn bench(mut cfg: WorkerConfig, seconds: f64) -> Result<(), Fail> {
         v[v.len() / 2]
     };
     let (lo, hi) = range(&rates[0]);
-    println!(
+    say!(
         "{ROUNDS} rounds of {seconds} s windows from the same state; rates are steps over wall time"
     );
-    println!("headless:          {lo:>8.0}–{hi:<8.0} steps/s");
+    say!("headless:          {lo:>8.0}–{hi:<8.0} steps/s");
     for (k, name) in ["console", "console + chains"].into_iter().enumerate() {
         // Each round's console window against that round's headless one.
         let ratio: Vec<f64> = (0..ROUNDS)
@@ -185,7 +185,7 @@ fn bench(mut cfg: WorkerConfig, seconds: f64) -> Result<(), Fail> {
             frames[k].iter().min().copied().unwrap_or(0),
             frames[k].iter().max().copied().unwrap_or(0),
         );
-        println!(
+        say!(
             "{name:<17}: {rm:.1} % of headless (rounds {rl:.1}–{rh:.1} %), {fl}–{fh} frames at {} fps, {:.1}–{:.1} KB/s",
             cfg.fps,
             bl / 1e3,

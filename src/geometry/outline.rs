@@ -195,6 +195,7 @@ impl Outline {
         let indices = (0..n).map(|i| [i, (i + 1) % n]).collect();
         Boundary {
             line: Polyline::new(vertices.clone(), Some(indices)),
+            bands: (vertices.len() > BANDED_FROM).then(|| Bands::of(&vertices)),
             poly: vertices,
         }
     }
@@ -225,6 +226,69 @@ impl Outline {
 pub struct Boundary {
     line: Polyline,
     poly: Vec<Point<Real>>,
+    /// For long outlines: the edges by horizontal band.
+    bands: Option<Bands>,
+}
+
+/// Outlines longer than this answer containment from [`Bands`] (parry's
+/// test visits every edge per query: an outline of 10⁵ points took ~50 s
+/// to fit). Shorter ones, the whole shape library among them, keep
+/// parry's test, so their fits do not change.
+pub const BANDED_FROM: usize = 1024;
+
+/// The edges of a polygon sorted into horizontal bands, so that a
+/// crossing-number test of a point visits only the edges of its band.
+struct Bands {
+    y0: Real,
+    height: Real,
+    edges: Vec<Vec<u32>>,
+}
+
+impl Bands {
+    fn of(poly: &[Point<Real>]) -> Bands {
+        let n = poly.len();
+        let (lo, hi) = poly
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.y), b.max(p.y))
+            });
+        let count = (n / 8).clamp(1, 8192);
+        let height = ((hi - lo) / count as Real).max(Real::MIN_POSITIVE);
+        let band = |y: Real| (((y - lo) / height) as usize).min(count - 1);
+        let mut edges = vec![Vec::new(); count];
+        for k in 0..n {
+            let (a, b) = (poly[k].y, poly[(k + 1) % n].y);
+            for e in &mut edges[band(a.min(b))..=band(a.max(b))] {
+                e.push(k as u32);
+            }
+        }
+        Bands {
+            y0: lo,
+            height,
+            edges,
+        }
+    }
+
+    /// Even-odd crossings of the ray from `q` towards +x.
+    fn contains(&self, poly: &[Point<Real>], q: Vec2) -> bool {
+        let n = poly.len();
+        let k = (q.y - self.y0) / self.height;
+        if !(k >= 0.0 && k < self.edges.len() as Real + 1.0) {
+            return false;
+        }
+        let band = &self.edges[(k as usize).min(self.edges.len() - 1)];
+        let mut inside = false;
+        for &e in band {
+            let (a, b) = (poly[e as usize], poly[(e as usize + 1) % n]);
+            if (a.y > q.y) != (b.y > q.y) {
+                let x = a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y);
+                if q.x < x {
+                    inside = !inside;
+                }
+            }
+        }
+        inside
+    }
 }
 
 impl Boundary {
@@ -235,13 +299,46 @@ impl Boundary {
 
     /// Whether `q` is inside.
     pub fn contains(&self, q: Vec2) -> bool {
-        parry2d_f64::utils::point_in_poly2d(&Point::from(q), &self.poly)
+        match &self.bands {
+            Some(b) => b.contains(&self.poly, q),
+            None => parry2d_f64::utils::point_in_poly2d(&Point::from(q), &self.poly),
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The banded containment of a long outline answers as parry's test,
+    /// inside, outside and around a concave star.
+    #[test]
+    fn banded_containment_is_parrys() {
+        let n = 5000;
+        let star: Vec<Vec2> = (0..n)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as Real / n as Real;
+                let r = 1.0 + 0.4 * (7.0 * t).sin() + 0.02 * (173.0 * t).cos();
+                Vec2::new(r * t.cos(), 0.6 * r * t.sin())
+            })
+            .collect();
+        let o = Outline::new(star).unwrap();
+        let b = o.boundary();
+        assert!(b.bands.is_some(), "{n} points are banded");
+        let poly = &b.poly;
+        let mut disagree = 0;
+        for i in 0..200 {
+            for j in 0..200 {
+                let q = Vec2::new(
+                    -1.6 + 3.2 * i as Real / 199.0,
+                    -1.0 + 2.0 * j as Real / 199.0,
+                );
+                let parry = parry2d_f64::utils::point_in_poly2d(&Point::from(q), poly);
+                disagree += (b.contains(q) != parry) as u32;
+            }
+        }
+        assert_eq!(disagree, 0, "of 40,000 points");
+    }
 
     #[test]
     fn square_geometry_and_validation() {

@@ -174,3 +174,10 @@ pub fn summary(
     }
     summary
 }
+
+/// A line on standard error that a closed standard error cannot turn into
+/// a panic (`eprintln!` would): progress notes of long library jobs.
+pub fn note(line: std::fmt::Arguments) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{line}");
+}

@@ -135,10 +135,70 @@ pub fn angularity_factor(outline: &Outline) -> Real {
     100.0 * squared_deviation(outline) / triangle_reference()
 }
 
-/// Length over width of the narrowest bounding rectangle (rotating
-/// calipers over the convex hull's edges).
+/// Length over width of the narrowest bounding rectangle, over the
+/// rectangles with a side on a convex-hull edge: rotating calipers, O(h)
+/// for a hull of h points (an outline of 10⁵ points takes milliseconds).
+/// Each caliper follows its extreme point round the hull as the edges
+/// turn; it looks a few points ahead so that a run of projections equal
+/// to round-off cannot stop it short, so the extremes, and the result, are
+/// the exact ones of a scan of the whole hull per edge.
 pub fn aspect_ratio(outline: &Outline) -> Real {
     let hull = outline.convex_hull();
+    let n = hull.len();
+    if n < 3 {
+        return aspect_ratio_scan(&hull);
+    }
+    let frame = |i: usize| {
+        let e = (hull[(i + 1) % n] - hull[i]).normalize();
+        (e, Vec2::new(-e.y, e.x))
+    };
+    // The four calipers: largest and smallest projection on the edge and
+    // on its normal, each a hull index, started by a full scan at edge 0.
+    let (e0, n0) = frame(0);
+    let argmax = |f: &dyn Fn(&Vec2) -> Real| {
+        (0..n).fold(0, |b, k| if f(&hull[k]) > f(&hull[b]) { k } else { b })
+    };
+    let mut at = [
+        argmax(&|p| p.dot(&e0)),
+        argmax(&|p| -p.dot(&e0)),
+        argmax(&|p| p.dot(&n0)),
+        argmax(&|p| -p.dot(&n0)),
+    ];
+    let mut best = (Real::INFINITY, 1.0);
+    for i in 0..n {
+        let (e, normal) = frame(i);
+        let score = |c: usize, p: &Vec2| match c {
+            0 => p.dot(&e),
+            1 => -p.dot(&e),
+            2 => p.dot(&normal),
+            _ => -p.dot(&normal),
+        };
+        for (c, k) in at.iter_mut().enumerate() {
+            let mut moved = 0;
+            'follow: while moved < n {
+                for ahead in 1..=3 {
+                    let next = (*k + ahead) % n;
+                    if score(c, &hull[next]) > score(c, &hull[*k]) {
+                        *k = next;
+                        moved += ahead;
+                        continue 'follow;
+                    }
+                }
+                break;
+            }
+        }
+        let [hi, lo, whi, wlo] = at.map(|k| hull[k]);
+        let (len, width) = (hi.dot(&e) - lo.dot(&e), whi.dot(&normal) - wlo.dot(&normal));
+        if width < best.0 {
+            best = (width, len / width);
+        }
+    }
+    best.1.max(1.0 / best.1)
+}
+
+/// [`aspect_ratio`] by scanning the whole hull for every edge, O(h²): for
+/// degenerate hulls, and to check the calipers against.
+fn aspect_ratio_scan(hull: &[Vec2]) -> Real {
     let n = hull.len();
     let mut best = (Real::INFINITY, 1.0);
     for i in 0..n {
@@ -150,7 +210,7 @@ pub fn aspect_ratio(outline: &Outline) -> Real {
             Real::INFINITY,
             Real::NEG_INFINITY,
         );
-        for p in &hull {
+        for p in hull {
             let (a, b) = (p.dot(&e), p.dot(&normal));
             lo = lo.min(a);
             hi = hi.max(a);
@@ -204,6 +264,38 @@ fn resample_points(p: &[Vec2], n: usize, phase: Real) -> Vec<Vec2> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The calipers find the same extremes as a scan of the whole hull per
+    /// edge, to the bit, on smooth, angular, elongated and noisy outlines.
+    #[test]
+    fn calipers_give_the_scans_bits() {
+        let mut seed = 7u64;
+        let mut rand = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as Real / (1u64 << 53) as Real
+        };
+        for case in 0..200 {
+            let n = 3 + (case * 37) % 400;
+            let (a, b) = (1.0 + 3.0 * rand(), 1.0);
+            let points: Vec<Vec2> = (0..n)
+                .map(|k| {
+                    let t = 2.0 * PI * (k as Real + 0.3 * rand()) / n as Real;
+                    let r = 1.0 + 0.05 * rand() * (case % 3) as Real;
+                    Vec2::new(a * r * t.cos(), b * r * t.sin())
+                })
+                .collect();
+            let o = Outline::new(points).unwrap();
+            let hull = o.convex_hull();
+            assert_eq!(
+                aspect_ratio(&o).to_bits(),
+                aspect_ratio_scan(&hull).to_bits(),
+                "case {case}: {} hull points",
+                hull.len()
+            );
+        }
+    }
 
     fn regular(n: usize, phase: Real) -> Outline {
         Outline::new(

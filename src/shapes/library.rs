@@ -326,11 +326,20 @@ impl MaterialFile {
         s
     }
 
-    /// Parses and checks a file: every outline a simple polygon of unit
-    /// area (within 1e-3), every disk radius positive.
+    /// Parses and checks a file: at least one grain; every outline a
+    /// simple polygon of unit area (within 1e-3); every disk finite, of
+    /// radius > 0, and within a tenth of the grain's equivalent diameter of
+    /// its outline's bounding box.
     pub fn parse(text: &str, path: &Path) -> Result<MaterialFile, InputError> {
         let file: MaterialFile =
             toml::from_str(text).map_err(|e| InputError::toml(path, text, &e))?;
+        if file.grains.is_empty() {
+            return Err(InputError::File {
+                path: path.to_path_buf(),
+                line: None,
+                message: "no grains: a material needs at least one ([[grains]] tables)".into(),
+            });
+        }
         for g in &file.grains {
             let bad = |message: String| InputError::File {
                 path: path.to_path_buf(),
@@ -352,6 +361,21 @@ impl MaterialFile {
                 return Err(bad(
                     "needs at least one disk, each with a finite centre and radius > 0".into(),
                 ));
+            }
+            // Unit area: the equivalent diameter is 2/sqrt(π).
+            let slack = 0.1 * 2.0 / std::f64::consts::PI.sqrt();
+            let (lo, hi) = outline.bounds();
+            if let Some((k, d)) = g.disks.iter().enumerate().find(|(_, d)| {
+                d[0] - d[2] < lo.x - slack
+                    || d[0] + d[2] > hi.x + slack
+                    || d[1] - d[2] < lo.y - slack
+                    || d[1] + d[2] > hi.y + slack
+            }) {
+                return Err(bad(format!(
+                    "disk {k} (centre ({}, {}), radius {}) reaches beyond its outline's box \
+                     by more than a tenth of the grain's diameter",
+                    d[0], d[1], d[2]
+                )));
             }
         }
         Ok(file)

@@ -190,6 +190,9 @@ pub fn write_results(results: &Results, into: &Path) -> std::io::Result<()> {
 /// which a log axis cannot show.
 const N_ZERO_AT: f64 = 0.25;
 
+/// Run-outs at one CSR are drawn this fraction of the largest CSR apart.
+const RUN_OUT_STACK: f64 = 0.012;
+
 /// CSR against N of one preparation: a marker per liquefied test, an
 /// arrow at the last cycle for each that ran out.
 fn csr_n_figure(outcomes: &[Outcome], prep: &str) -> Result<figures::Figure, String> {
@@ -221,10 +224,27 @@ fn csr_n_figure(outcomes: &[Outcome], prep: &str) -> Result<figures::Figure, Str
             look: Look::Markers(figures::marker(k)),
         });
     }
+    // Run-outs share their N (the cycle limit): at one CSR they would lie
+    // on each other, so each further one is stacked a little higher.
+    let csr_max = outcomes.iter().map(|o| o.csr).fold(0.0, f64::max);
+    let step = RUN_OUT_STACK * csr_max.max(1e-3);
+    let mut stacked: Vec<(f64, usize)> = Vec::new();
     for (k, m) in mats.iter().enumerate() {
         let out: Vec<(f64, f64)> = of(outcomes, prep, m)
             .filter(|o| o.criterion == "none")
-            .map(|o| (o.n.max(N_ZERO_AT), o.csr))
+            .map(|o| {
+                let i = match stacked.iter_mut().find(|(c, _)| *c == o.csr) {
+                    Some((_, count)) => {
+                        *count += 1;
+                        *count - 1
+                    }
+                    None => {
+                        stacked.push((o.csr, 1));
+                        0
+                    }
+                };
+                (o.n.max(N_ZERO_AT), o.csr + i as f64 * step)
+            })
             .collect();
         if !out.is_empty() {
             series.push(Series {
@@ -242,15 +262,16 @@ fn csr_n_figure(outcomes: &[Outcome], prep: &str) -> Result<figures::Figure, Str
         colour: figures::COLOURS[6],
         look: Look::RunOut,
     });
-    let csr_max = outcomes.iter().map(|o| o.csr).fold(0.0, f64::max);
+    let stack_max = stacked.iter().map(|s| s.1).max().unwrap_or(1);
+    let y_max = (csr_max + stack_max as f64 * step).max(1.15 * csr_max);
     let plot = Plot {
         title: format!("CSR against cycles to liquefaction — {prep}"),
         x: Axis::log("cycles to liquefaction N").range(0.1, 10f64.powf((1.5 * nmax).log10().ceil())),
-        y: Axis::linear("CSR = τ_cyc / p0' (–)").range(0.0, 1.15 * csr_max.max(1e-3)),
+        y: Axis::linear("CSR = τ_cyc / p0' (–)").range(0.0, y_max.max(1e-3)),
         series,
         notes: vec![
             format!("liquefaction: R_u ≥ 0.9 or |γ| > 15 %; N = 0 (before the first reversal) drawn at {N_ZERO_AT}"),
-            "one point per seed".into(),
+            "one point per seed; run-outs at one CSR stacked upwards from it".into(),
         ],
     };
     figures::render(&plot, (900, 560))
@@ -357,7 +378,7 @@ fn strength(rows: &[UndrainedOutcome], material: &str, preparation: &str) -> (Re
 /// transformation p'/p0' (empty without undrained tests).
 pub fn crr_csv(results: &Results) -> String {
     let mut s = String::from(
-        "material,preparation,points,a,b,CRR15,CRR15_lo,CRR15_hi,undrained_tests,peak_q_p0,pt_p_p0\n",
+        "material,preparation,points,a,b,CRR15,CRR15_lo,CRR15_hi,CRR15_interval,undrained_tests,peak_q_p0,pt_p_p0\n",
     );
     for (k, ((m, p), runs)) in groups(&results.cyclic).into_iter().enumerate() {
         let pts: Vec<(Real, Real)> = runs
@@ -366,11 +387,25 @@ pub fn crr_csv(results: &Results) -> String {
             .map(|o| (o.n.max(0.5), o.csr))
             .collect();
         s += &match crate::stats::resistance(&pts, k as u64 + 1) {
-            Some(r) => format!(
-                "{m},{p},{},{:.5},{:.5},{:.5},{:.5},{:.5}",
-                r.points, r.fit.a, r.fit.b, r.crr, r.lo, r.hi
+            Some(r) => {
+                let interval = match r.interval {
+                    Ok((lo, hi)) => format!("{lo:.5},{hi:.5},bootstrap 95 %"),
+                    Err(why) => format!(",,none: {why}"),
+                };
+                format!(
+                    "{m},{p},{},{:.5},{:.5},{:.5},{interval}",
+                    r.points, r.fit.a, r.fit.b, r.crr
+                )
+            }
+            None => format!(
+                "{m},{p},{},,,,,,none: {}",
+                pts.len(),
+                if pts.is_empty() {
+                    "no liquefied run"
+                } else {
+                    "fewer than 2 distinct N: no fit"
+                }
             ),
-            None => format!("{m},{p},{},,,,,", pts.len()),
         };
         s += &match strength(&results.undrained, &m, &p) {
             (_, _, 0) => ",0,,\n".to_string(),

@@ -28,16 +28,17 @@ pub fn by_sample(jobs: Vec<Job>) -> Vec<Vec<Job>> {
 /// on a branch of it ([`crate::protocol::Run::branch`]: the same numbers,
 /// bit for bit, as preparing it again for every job), each into
 /// `out/<key>` as a complete run directory, and tells `done` each job's
-/// outcome as it ends ([`outcome`]). Returns how many failed.
+/// outcome as it ends ([`outcome`]). Returns how many failed and how many
+/// a signal stopped (or kept from starting).
 pub fn run_sample(
     jobs: &[&Job],
     out: &Path,
     library: &Path,
     done: &Done<'_>,
     stop: &AtomicBool,
-) -> usize {
+) -> Ended {
     let Some(first) = jobs.first() else {
-        return 0;
+        return Ended::default();
     };
     let t0 = std::time::Instant::now();
     let mut prep = match first.preset.build(library, Path::new(".")) {
@@ -46,7 +47,10 @@ pub fn run_sample(
             for job in jobs {
                 done(job, &format!("failed: {e}"));
             }
-            return jobs.len();
+            return Ended {
+                failed: jobs.len(),
+                stopped: 0,
+            };
         }
     };
     // The stages the jobs differ in are their presets' own, at the end.
@@ -78,13 +82,23 @@ pub fn run_sample(
             let _ = write_job(job, &out.join(&job.key), &prep, &status, prep_s);
             done(job, &status);
         }
-        return jobs.len();
+        return if status == INTERRUPTED {
+            Ended {
+                failed: 0,
+                stopped: jobs.len(),
+            }
+        } else {
+            Ended {
+                failed: jobs.len(),
+                stopped: 0,
+            }
+        };
     }
-    let mut failed = 0;
+    let mut ended = Ended::default();
     for job in jobs {
         if stop.load(Ordering::SeqCst) {
             // Not begun: nothing written, so a rerun runs it.
-            failed += 1;
+            ended.stopped += 1;
             continue;
         }
         let t1 = std::time::Instant::now();
@@ -100,15 +114,35 @@ pub fn run_sample(
         let wall_s = prep_s + t1.elapsed().as_secs_f64();
         let run = run.as_ref().unwrap_or(&prep);
         let written = write_job(job, &dir, run, &status, wall_s);
-        if status != "finished" || written.is_err() {
-            failed += 1;
+        if status == INTERRUPTED && written.is_ok() {
+            ended.stopped += 1;
+        } else if status != "finished" || written.is_err() {
+            ended.failed += 1;
         }
         match written {
             Ok(()) => done(job, &outcome(run, &status)),
             Err(e) => done(job, &format!("not written: {e}")),
         }
     }
-    failed
+    ended
+}
+
+/// How the jobs of a sweep (or of one sample) that did not finish ended.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Ended {
+    /// Failed (unstable, or not written).
+    pub failed: usize,
+    /// Stopped by a signal, or not begun because of one: a rerun runs them.
+    pub stopped: usize,
+}
+
+impl std::iter::Sum for Ended {
+    fn sum<I: Iterator<Item = Ended>>(it: I) -> Ended {
+        it.fold(Ended::default(), |a, b| Ended {
+            failed: a.failed + b.failed,
+            stopped: a.stopped + b.stopped,
+        })
+    }
 }
 
 /// The status of a job stopped by a signal; a rerun runs it again.
@@ -190,7 +224,8 @@ pub fn pending(spec: &SweepSpec, out: &Path, shard: (usize, usize)) -> usize {
 /// Runs the sweep's jobs into `out`, one prepared sample (all its CSRs) at
 /// a time on each of `jobs` threads. `shard` = (k, n) takes the samples
 /// with index ≡ k−1 mod n, so no sample is prepared in two shards. Returns
-/// (run, skipped, failed) in jobs; `done` hears of every job as it ends.
+/// (run, skipped, how the unfinished ended) in jobs; `done` hears of every
+/// job as it ends.
 pub fn run(
     spec: &SweepSpec,
     out: &Path,
@@ -199,7 +234,7 @@ pub fn run(
     jobs: usize,
     done: &Done<'_>,
     stop: &AtomicBool,
-) -> (usize, usize, usize) {
+) -> (usize, usize, Ended) {
     use rayon::prelude::*;
     let mine = mine(spec, shard);
     let todo = todo(&mine, out);
@@ -209,11 +244,11 @@ pub fn run(
         .num_threads(jobs.max(1))
         .build()
         .expect("a thread pool");
-    let failed = pool.install(|| {
+    let ended = pool.install(|| {
         todo.par_iter()
             .filter(|g| !g.is_empty())
             .map(|g| run_sample(g, out, library, done, stop))
             .sum()
     });
-    (ran, skipped, failed)
+    (ran, skipped, ended)
 }

@@ -98,6 +98,27 @@ fn line_of(text: &str, table: &str, key: &str) -> Option<usize> {
     None
 }
 
+/// The first float of `v` that is NaN or infinite, with its field
+/// (`sample.orientation.fixed`, `stage[0].csr`).
+fn non_finite(v: &toml::Value, at: String) -> Option<(String, Real)> {
+    let join = |k: &str| {
+        if at.is_empty() {
+            k.to_string()
+        } else {
+            format!("{at}.{k}")
+        }
+    };
+    match v {
+        toml::Value::Float(x) if !x.is_finite() => Some((at, *x)),
+        toml::Value::Table(t) => t.iter().find_map(|(k, x)| non_finite(x, join(k))),
+        toml::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .find_map(|(k, x)| non_finite(x, format!("{at}[{k}]"))),
+        _ => None,
+    }
+}
+
 impl Preset {
     /// A preset file, or else a built-in preset by name (`presets/NAME.toml`
     /// names it too). Returns it with the directory that resolves its files.
@@ -211,6 +232,13 @@ impl Preset {
     }
 
     fn validate(&self) -> Result<(), InputError> {
+        // NaN or infinity anywhere (TOML writes them `nan`, `inf`), before
+        // any field's own check, so that every one is named the same way.
+        if let Ok(v) = toml::Value::try_from(self) {
+            if let Some((field, x)) = non_finite(&v, String::new()) {
+                return Err(InputError::range(&field, x, "must be finite"));
+            }
+        }
         let s = &self.sample;
         let pos = |f: &str, v: f64, unit: &str| {
             if v.is_finite() && v > 0.0 {
@@ -270,6 +298,49 @@ impl Preset {
         }
         for (k, st) in self.stages.iter().enumerate() {
             st.validate(&format!("stage[{k}]"))?;
+        }
+        self.check_stiffness(consolidation.as_ref())
+    }
+
+    /// Contacts so soft that, at the largest stress the preset applies,
+    /// a contact would overlap by more than half the smallest grain are
+    /// refused: the time step grows with softness, the walls jump and the
+    /// box inverts long before anything fails by itself.
+    fn check_stiffness(&self, c: Option<&ConsolidationSpec>) -> Result<(), InputError> {
+        let stress = self
+            .stages
+            .iter()
+            .filter_map(|s| match s {
+                StageSpec::Consolidate(c) => Some(c.p0),
+                StageSpec::Compact(c) => Some(c.p0),
+                _ => None,
+            })
+            .chain(c.map(|c| c.p0))
+            .fold(0.0, Real::max);
+        let p = self.engine.params();
+        let s = &self.sample;
+        // A contact carries about p'·d·t; the softer of grain and wall.
+        let k = p.kn.min(p.k_wall);
+        let overlap = stress * s.d50 * p.thickness / k;
+        if stress > 0.0 && overlap > 0.5 * s.d_min {
+            let need = 2.0 * stress * s.d50 * p.thickness / s.d_min;
+            // The grains' stiffness, unless it is only the walls' that is short.
+            let (field, value) = if p.kn < need {
+                ("engine.kn", self.engine.kn)
+            } else {
+                ("engine.k_wall_ratio", self.engine.k_wall_ratio)
+            };
+            return Err(InputError::range(
+                field,
+                value,
+                &format!(
+                    "too soft: at {:.0} kPa a contact would overlap by about {overlap:.1e} m, \
+                     more than half the smallest grain ({:.1e} m); k_n·min(1, k_wall_ratio) \
+                     must be at least {need:.1e} N/m",
+                    stress / 1e3,
+                    0.5 * s.d_min
+                ),
+            ));
         }
         Ok(())
     }
