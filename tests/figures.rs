@@ -171,3 +171,27 @@ fn titles_that_do_not_fit_are_shrunk() {
     );
     assert!(b < a, "the long title was not shrunk: {b} against {a}");
 }
+
+/// The sample figure of a box inverted by an unstable run is left out
+/// (the other outputs are written); a grain thrown far outside the box is
+/// not drawn, instead of being rasterised billions of pixels wide.
+#[test]
+fn a_degenerate_box_has_no_sample_figure_and_far_grains_are_not_drawn() {
+    use grainlab::model::Walls;
+    use grainlab::{GrainSpec, Params, Scene, Simulation, Vec2};
+    let scene = |far: f64| Scene {
+        params: Params::default(),
+        grains: vec![
+            GrainSpec::disk(Vec2::new(2.5e-3, 2.5e-3), 2e-4),
+            GrainSpec::disk(Vec2::new(far, 2.5e-3), 2e-4),
+        ],
+        walls: Some(Walls::new([0.0, 5e-3, 0.0, 5e-3]).unwrap()),
+        cell: None,
+    };
+    let mut sim = Simulation::new(scene(4e-3)).unwrap();
+    sim.walls_mut().unwrap().pos = [0.0, -1e11, 0.0, 5e-3];
+    assert!(figures::sample::sample(&sim, "inverted").unwrap().is_none());
+    let sim = Simulation::new(scene(1e9)).unwrap();
+    let fig = figures::sample::sample(&sim, "a grain far away").unwrap();
+    assert!(fig.is_some(), "a sound box is drawn");
+}

@@ -152,7 +152,11 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
     );
     assert_eq!(crr.lines().count(), 2, "one curve: {crr}");
     let curve: Vec<&str> = crr.lines().nth(1).unwrap().split(',').collect();
-    assert_eq!(curve[8], "2", "both samples sheared undrained: {crr}");
+    assert_eq!(curve[9], "2", "both samples sheared undrained: {crr}");
+    assert_eq!(
+        curve[8], "none: no liquefied run",
+        "no interval, and why: {crr}"
+    );
     let undrained = std::fs::read_to_string(whole.join("undrained.csv")).unwrap();
     let rows: Vec<Vec<&str>> = undrained
         .lines()
@@ -175,7 +179,7 @@ fn rerun_skips_finished_and_shards_merge_to_the_whole() {
         peaks.push(peak);
     }
     let mean = (peaks[0] + peaks[1]) / 2.0;
-    let reported: f64 = curve[9].parse().unwrap();
+    let reported: f64 = curve[10].parse().unwrap();
     assert!(
         (reported - mean).abs() < 1e-4,
         "crr.csv gives the mean peak: {crr}"

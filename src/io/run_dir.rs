@@ -131,7 +131,10 @@ pub fn write(dir: &Path, run: &Run, label: RunLabel, extras: Extras) -> Result<(
         })
     };
     if extras.svg {
-        figure("sample", figures::sample::sample(run.sim(), label.name))?;
+        // A degenerate box (an unstable run) has no picture; the rest is written.
+        if let Some(fig) = figures::sample::sample(run.sim(), label.name)? {
+            figure("sample", Ok(fig))?;
+        }
     }
     if extras.vtk {
         io("final.vtk", &output::vtk(run.sim()))?;

@@ -66,15 +66,24 @@ impl Draw for Sample {
         let (area, legend) = body.split_horizontally(w.saturating_sub(230));
         let (aw, ah) = area.dim_in_pixel();
         let [x0, x1, y0, y1] = self.bounds;
-        let (bw, bh) = ((x1 - x0).max(1e-12), (y1 - y0).max(1e-12));
+        // `sample` draws only a finite box of positive size.
+        let (bw, bh) = (x1 - x0, y1 - y0);
         let m = 14.0;
         let s = ((aw as f64 - 2.0 * m) / bw).min((ah as f64 - 2.0 * m) / bh);
         let tx = |x: Real| (m + (x - x0) * s) as i32;
         let ty = |y: Real| (m + (y1 - y) * s) as i32;
+        // Only what can be seen is drawn: a disk or chain far outside the
+        // box (a grain thrown out by an unstable run) would be rasterised
+        // at a size no figure has.
+        let (lo, hi) = (
+            Vec2::new(x0 - bw, y0 - bh),
+            Vec2::new(x1 + bw, y1 + bh),
+        );
+        let seen = |p: &Vec2| p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y;
         // Solid colours (no transparency) keep the PNG small.
         let sand = RGBColor(232, 221, 199).filled();
         let rim = RGBColor(160, 138, 90).stroke_width(1);
-        for &(p, r) in &self.disks {
+        for &(p, r) in self.disks.iter().filter(|(p, r)| seen(p) && *r < bw + bh) {
             area.draw(&Circle::new((tx(p.x), ty(p.y)), r * s, sand))
                 .map_err(err)?;
             area.draw(&Circle::new((tx(p.x), ty(p.y)), r * s, rim))
@@ -82,7 +91,7 @@ impl Draw for Sample {
         }
         let fmax = self.chains.iter().map(|c| c.3).fold(0.0, Real::max);
         let chain = RGBColor(184, 54, 62);
-        for &(a, c, b, f) in &self.chains {
+        for &(a, c, b, f) in self.chains.iter().filter(|c| seen(&c.0) && seen(&c.1) && seen(&c.2)) {
             let rel = f / fmax;
             let style = chain.stroke_width(width(rel).round().max(1.0) as u32);
             area.draw(&PathElement::new(
@@ -168,8 +177,10 @@ impl Draw for Sample {
     }
 }
 
-/// The sample figure of `sim`, titled `title`.
-pub fn sample(sim: &Simulation, title: &str) -> Result<Figure, String> {
+/// The sample figure of `sim`, titled `title`; `None` when its box is
+/// degenerate (inverted or not finite: a run gone unstable), which has no
+/// picture — the run's other outputs are written all the same.
+pub fn sample(sim: &Simulation, title: &str) -> Result<Option<Figure>, String> {
     let disks: Vec<(Vec2, Real)> = sim.disks().kin.iter().map(|d| (d.p, d.r)).collect();
     let cell_bounds = sim.cell().map(|c| crate::model::cell::bounding_box(&c.h));
     let bounds = match (sim.walls(), cell_bounds) {
@@ -223,7 +234,10 @@ pub fn sample(sim: &Simulation, title: &str) -> Result<Figure, String> {
         chains,
     };
     let [x0, x1, y0, y1] = bounds;
-    let aspect = ((y1 - y0) / (x1 - x0).max(1e-12)).clamp(0.3, 3.0);
+    if !(bounds.iter().all(|b| b.is_finite()) && x1 > x0 && y1 > y0) {
+        return Ok(None);
+    }
+    let aspect = ((y1 - y0) / (x1 - x0)).clamp(0.3, 3.0);
     let side = 640.0;
     let (w, h) = if aspect <= 1.0 {
         (side, side * aspect)
@@ -237,6 +251,7 @@ pub fn sample(sim: &Simulation, title: &str) -> Result<Figure, String> {
             (h + 2.0 * 14.0 + 34.0) as u32,
         ),
     )
+    .map(Some)
 }
 
 #[cfg(test)]

@@ -232,13 +232,6 @@ impl Preset {
     }
 
     fn validate(&self) -> Result<(), InputError> {
-        // NaN or infinity anywhere (TOML writes them `nan`, `inf`), before
-        // any field's own check, so that every one is named the same way.
-        if let Ok(v) = toml::Value::try_from(self) {
-            if let Some((field, x)) = non_finite(&v, String::new()) {
-                return Err(InputError::range(&field, x, "must be finite"));
-            }
-        }
         let s = &self.sample;
         let pos = |f: &str, v: f64, unit: &str| {
             if v.is_finite() && v > 0.0 {
@@ -298,6 +291,13 @@ impl Preset {
         }
         for (k, st) in self.stages.iter().enumerate() {
             st.validate(&format!("stage[{k}]"))?;
+        }
+        // NaN or infinity in a field without a range of its own (TOML
+        // writes them `nan`, `inf`): every field's own check came first.
+        if let Ok(v) = toml::Value::try_from(self) {
+            if let Some((field, x)) = non_finite(&v, String::new()) {
+                return Err(InputError::range(&field, x, "must be finite"));
+            }
         }
         self.check_stiffness(consolidation.as_ref())
     }
