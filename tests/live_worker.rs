@@ -340,6 +340,12 @@ fn consolidation_by_hand_waits_for_each_increment() {
         a.status.phase == Phase::Finished
     });
     assert!((app.status.p0 - 40e3).abs() < 1e-9);
+    assert_eq!(app.status.csr, None, "no cyclic stage: no CSR shown");
+    assert!(
+        app.status.plan.contains("cycle it at CSR 0.160 (u"),
+        "the plan says at which CSR u would cycle: {}",
+        app.status.plan
+    );
     h.finish().unwrap();
 }
 

@@ -789,7 +789,16 @@ impl Worker {
             stages: run.stages().len(),
             progress: run.stage_progress(),
             result: run.result(),
-            plan: run.plan(),
+            plan: match (run.current_stage(), run.can_cycle()) {
+                // Finished and cycling is possible: say at which CSR `u`
+                // would cycle (the preset's cyclic stage, or the paper's
+                // Fig. 9b default), which `+`/`-` change first.
+                (None, Ok(())) => format!(
+                    "finished: start a new sample (p, c) or cycle it at CSR {:.3} (u; +/- first to change it)",
+                    run.pending_csr().unwrap_or(template.csr)
+                ),
+                _ => run.plan(),
+            },
             // No void ratio before a pluviated sample has its box.
             e: if run.stage_name() == "pluviate" {
                 Real::NAN

@@ -75,10 +75,7 @@ impl Draw for Sample {
         // Only what can be seen is drawn: a disk or chain far outside the
         // box (a grain thrown out by an unstable run) would be rasterised
         // at a size no figure has.
-        let (lo, hi) = (
-            Vec2::new(x0 - bw, y0 - bh),
-            Vec2::new(x1 + bw, y1 + bh),
-        );
+        let (lo, hi) = (Vec2::new(x0 - bw, y0 - bh), Vec2::new(x1 + bw, y1 + bh));
         let seen = |p: &Vec2| p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y;
         // Solid colours (no transparency) keep the PNG small.
         let sand = RGBColor(232, 221, 199).filled();
@@ -91,7 +88,11 @@ impl Draw for Sample {
         }
         let fmax = self.chains.iter().map(|c| c.3).fold(0.0, Real::max);
         let chain = RGBColor(184, 54, 62);
-        for &(a, c, b, f) in self.chains.iter().filter(|c| seen(&c.0) && seen(&c.1) && seen(&c.2)) {
+        for &(a, c, b, f) in self
+            .chains
+            .iter()
+            .filter(|c| seen(&c.0) && seen(&c.1) && seen(&c.2))
+        {
             let rel = f / fmax;
             let style = chain.stroke_width(width(rel).round().max(1.0) as u32);
             area.draw(&PathElement::new(
