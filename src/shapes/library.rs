@@ -328,8 +328,10 @@ impl MaterialFile {
 
     /// Parses and checks a file: at least one grain; every outline a
     /// simple polygon of unit area (within 1e-3); every disk finite, of
-    /// radius > 0, and within a tenth of the grain's equivalent diameter of
-    /// its outline's bounding box.
+    /// radius > 0, and within one equivalent diameter of its outline's
+    /// bounding box (a one-disk fit of an elongated grain reaches a
+    /// fraction of a diameter beyond it; a disk of radius 1e308, or one
+    /// placed in another grain's frame, far more).
     pub fn parse(text: &str, path: &Path) -> Result<MaterialFile, InputError> {
         let file: MaterialFile =
             toml::from_str(text).map_err(|e| InputError::toml(path, text, &e))?;
@@ -363,7 +365,7 @@ impl MaterialFile {
                 ));
             }
             // Unit area: the equivalent diameter is 2/sqrt(π).
-            let slack = 0.1 * 2.0 / std::f64::consts::PI.sqrt();
+            let slack = 2.0 / std::f64::consts::PI.sqrt();
             let (lo, hi) = outline.bounds();
             if let Some((k, d)) = g.disks.iter().enumerate().find(|(_, d)| {
                 d[0] - d[2] < lo.x - slack
@@ -373,7 +375,7 @@ impl MaterialFile {
             }) {
                 return Err(bad(format!(
                     "disk {k} (centre ({}, {}), radius {}) reaches beyond its outline's box \
-                     by more than a tenth of the grain's diameter",
+                     by more than the grain's diameter",
                     d[0], d[1], d[2]
                 )));
             }
