@@ -101,28 +101,16 @@ pub fn render(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             .data(&now),
     );
     let chart = Chart::new(sets)
-        .block(
-            Block::default()
-                .borders(Borders::ALL)
-                .title(if app.cyclic_from.is_some() {
-                    " Stress path  q–p' (kPa), cyclic shear "
-                } else {
-                    " Stress path  q–p' (kPa) "
-                })
-                .title_style(theme.title())
-                .title_bottom(Line::from(legend)),
-        )
-        .x_axis(
-            Axis::default()
-                .title("p'")
-                .style(theme.dim())
-                .bounds([0.0, x_hi])
-                .labels([
-                    "0".to_string(),
-                    format!("{:.0}", x_hi / 2.0),
-                    format!("{x_hi:.0}"),
-                ]),
-        )
+        .block(panel(
+            if app.cyclic_from.is_some() {
+                " Stress path  q–p' (kPa), cyclic shear "
+            } else {
+                " Stress path  q–p' (kPa) "
+            },
+            legend,
+            theme,
+        ))
+        .x_axis(p_axis(x_hi, theme))
         .y_axis(
             Axis::default()
                 .title("q")
@@ -183,24 +171,8 @@ fn render_e_p(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             .data(&now),
     ];
     let chart = Chart::new(sets)
-        .block(
-            Block::default()
-                .borders(Borders::ALL)
-                .title(" Compression  e–p' (kPa) ")
-                .title_style(theme.title())
-                .title_bottom(Line::from(legend)),
-        )
-        .x_axis(
-            Axis::default()
-                .title("p'")
-                .style(theme.dim())
-                .bounds([0.0, x_hi])
-                .labels([
-                    "0".to_string(),
-                    format!("{:.0}", x_hi / 2.0),
-                    format!("{x_hi:.0}"),
-                ]),
-        )
+        .block(panel(" Compression  e–p' (kPa) ", legend, theme))
+        .x_axis(p_axis(x_hi, theme))
         .y_axis(
             Axis::default()
                 .title("e")
@@ -210,6 +182,28 @@ fn render_e_p(f: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         )
         .legend_position(None);
     f.render_widget(chart, area);
+}
+
+/// The panel's frame: its title, and its legend under the chart.
+fn panel<'a>(title: &'a str, legend: Vec<Span<'a>>, theme: &Theme) -> Block<'a> {
+    Block::default()
+        .borders(Borders::ALL)
+        .title(title)
+        .title_style(theme.title())
+        .title_bottom(Line::from(legend))
+}
+
+/// The p' axis (kPa), from 0 to `x_hi`, of both views.
+fn p_axis<'a>(x_hi: Real, theme: &Theme) -> Axis<'a> {
+    Axis::default()
+        .title("p'")
+        .style(theme.dim())
+        .bounds([0.0, x_hi])
+        .labels([
+            "0".to_string(),
+            format!("{:.0}", x_hi / 2.0),
+            format!("{x_hi:.0}"),
+        ])
 }
 
 /// `x` rounded up to 1, 2 or 5 times a power of ten.
