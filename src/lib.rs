@@ -1,6 +1,9 @@
 //! grainlab: a 2D discrete-element engine for sand, with angular grains as
 //! rigid clumps of overlapping disks. This library is the physics core; it
-//! knows nothing of terminals.
+//! knows nothing of terminals. The console ([`ui`]) is behind the cargo
+//! feature `console` (on by default): `cargo build --no-default-features`
+//! builds the library and the headless commands without ratatui or
+//! crossterm.
 //!
 //! Layout follows the stages of a step: [`geometry`] (broad phase),
 //! [`contact`] (law and history), [`control`] (walls), [`integrate`],
@@ -46,6 +49,7 @@ pub mod stats;
 pub mod sweep;
 pub mod team;
 pub mod timestep;
+#[cfg(feature = "console")]
 pub mod ui;
 
 pub use error::{InputError, SimError};

@@ -43,7 +43,14 @@ fn main() -> ExitCode {
             .expect("`ui` is a subcommand")
     });
     let result = match command {
+        #[cfg(feature = "console")]
         cli::Command::Ui(a) => commands::ui::ui(a),
+        #[cfg(not(feature = "console"))]
+        cli::Command::Ui(_) => Err(Fail::Input(
+            "this grainlab was built without the console (cargo feature `console`); \
+             headless: grainlab run PRESET --out DIR"
+                .into(),
+        )),
         cli::Command::Presets {
             reference: true, ..
         } => {

@@ -8,6 +8,7 @@ pub mod presets;
 pub mod run;
 pub mod shapes;
 pub mod sweep;
+#[cfg(feature = "console")]
 pub mod ui;
 
 use grainlab::InputError;
