@@ -20,6 +20,11 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+mod pace;
+mod status;
+
+use pace::{Goal, Steps};
+
 /// The worker thread's name.
 pub const THREAD: &str = "grainlab-worker";
 
@@ -170,29 +175,6 @@ struct Worker {
     pace_anchor: Option<(Instant, Real)>,
     /// Where a "run to" stops and pauses.
     goal: Option<Goal>,
-}
-
-/// Where a "run to" key stops.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Goal {
-    /// The next load reversal after `reversals` in stage `stage`, or the
-    /// first of a cyclic stage still to come.
-    Reversal { stage: usize, reversals: u32 },
-    /// The end of stage `stage`.
-    StageEnd { stage: usize },
-}
-
-/// How many steps [`Worker::advance`] runs.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Steps {
-    /// A chunk sized to about 10 ms, stopping at a pause.
-    Chunk,
-    /// Up to `n`, stopping at a pause.
-    UpTo(u64),
-    /// Up to `n`, stopping at the end of the current stage.
-    InStage(u64),
-    /// `n` while waiting for an increment, the walls holding it.
-    Held(u64),
 }
 
 /// Steps per second over windows of half a second of running.
@@ -360,81 +342,6 @@ impl Worker {
             }
         }
     }
-
-    fn active(&self) -> bool {
-        !self.paused && self.phase == Phase::Running && self.run.is_some()
-    }
-
-    /// Slow motion: the steps that keep simulated time at `rtf` times the
-    /// wall clock since the pace was set, at most a chunk. Returns how long
-    /// to wait for the next step when none is due yet.
-    fn advance_paced(&mut self, rtf: Real) -> Option<Duration> {
-        let (t, dt) = {
-            let run = self.run.as_ref()?;
-            (run.total_time(), run.sim().dt())
-        };
-        let (wall0, sim0) = *self.pace_anchor.get_or_insert((Instant::now(), t));
-        let ahead = sim0 + wall0.elapsed().as_secs_f64() * rtf - t;
-        let due = (ahead / dt).floor();
-        if due < 1.0 {
-            // Sleep on the command channel until the next step is due.
-            let s = ((dt - ahead) / rtf).clamp(1e-3, 0.05);
-            return Some(Duration::from_secs_f64(s));
-        }
-        self.advance(Steps::UpTo((due as u64).min(self.chunk)));
-        if due as u64 > 4 * self.chunk {
-            // Behind the pace (a slow machine): do not race to catch up.
-            self.pace_anchor = None;
-        }
-        None
-    }
-
-    /// Runs towards `goal` for about 10 ms, exactly to it: one step at a
-    /// time to a reversal, or to the end of the stage; pauses there.
-    fn advance_to(&mut self, goal: Goal) {
-        let t0 = Instant::now();
-        while t0.elapsed().as_secs_f64() < 0.01 {
-            match goal {
-                Goal::Reversal { .. } => self.advance(Steps::UpTo(1)),
-                Goal::StageEnd { .. } => self.advance(Steps::InStage(self.chunk)),
-            }
-            let Some(run) = self.run.as_ref() else {
-                return;
-            };
-            let reached = match goal {
-                Goal::Reversal { stage, reversals } if run.cycling() => {
-                    let before = if run.current() == stage { reversals } else { 0 };
-                    run.reversals() > before
-                }
-                // Cycling ended (or none is left to come): stop there.
-                Goal::Reversal { .. } => run.liquefaction().is_some() || run.next_csr().is_none(),
-                Goal::StageEnd { stage } => run.current() != stage,
-            };
-            let text = if reached {
-                match goal {
-                    Goal::Reversal { .. } if run.cycling() => format!(
-                        "paused at reversal {} (N = {:.1})",
-                        run.reversals(),
-                        run.cycles()
-                    ),
-                    Goal::Reversal { .. } => "paused: cycling ended before a reversal".into(),
-                    Goal::StageEnd { stage } => {
-                        format!("paused at the end of stage {}", stage + 1)
-                    }
-                }
-            } else if self.phase != Phase::Running {
-                "stopped: the run is waiting or has ended".into()
-            } else {
-                continue;
-            };
-            self.goal = None;
-            self.paused = self.phase == Phase::Running;
-            self.pace_anchor = None;
-            self.info(EventKind::Info, text);
-            return;
-        }
-    }
-
     /// Runs the steps `how` asks for and records what happened.
     fn advance(&mut self, how: Steps) {
         let Some(run) = self.run.as_mut() else {
@@ -592,50 +499,6 @@ impl Worker {
             Command::Save => self.save(),
         }
     }
-
-    /// Starts a "run to": the next reversal (`reversal`) or the end of the
-    /// current stage; refused, saying why, when there is none.
-    fn set_goal(&mut self, reversal: bool) {
-        let Some(run) = self.run.as_ref() else {
-            return self.info(EventKind::Info, "no sample");
-        };
-        if !matches!(self.phase, Phase::Running) {
-            let t = match self.phase {
-                Phase::WaitingForIncrement => "waiting for an increment: press i first",
-                _ => "the run has ended",
-            };
-            return self.info(EventKind::Info, t);
-        }
-        let stage = run.current();
-        let goal = if reversal {
-            if !run.cycling() && run.next_csr().is_none() {
-                return self.info(
-                    EventKind::Info,
-                    "no load reversal ahead: the run has no cyclic stage (u queues one)",
-                );
-            }
-            Goal::Reversal {
-                stage,
-                reversals: run.reversals(),
-            }
-        } else {
-            Goal::StageEnd { stage }
-        };
-        let t = match goal {
-            Goal::Reversal { .. } => "running to the next reversal".to_string(),
-            Goal::StageEnd { .. } => {
-                format!(
-                    "running to the end of stage {} ({})",
-                    stage + 1,
-                    run.stage_name()
-                )
-            }
-        };
-        self.goal = Some(goal);
-        self.paused = false;
-        self.info(EventKind::Info, t);
-    }
-
     fn adjust_csr(&mut self, d: Real) {
         let template = cyclic_template(&self.preset).csr;
         let Some(run) = self.run.as_mut() else {
@@ -649,36 +512,6 @@ impl Worker {
             self.info(EventKind::Info, format!("CSR {new:.3} for cycling"));
         }
     }
-
-    /// The preset of what is on screen: its own name and description (the
-    /// material, preparation and CSR may have changed since the preset was
-    /// opened), and the CSR now in force.
-    fn saved_preset(&self, run: &Run) -> Preset {
-        let mut p = self.preset.clone();
-        // The CSR the status panel shows (Run::test_csr).
-        let csr = run.test_csr();
-        for st in &mut p.stages {
-            if let (StageSpec::Cyclic(c), Some(csr)) = (st, csr) {
-                c.csr = csr;
-            }
-        }
-        let csr_text = csr.map(|c| format!(", CSR {c:.3}")).unwrap_or_default();
-        p.name = format!(
-            "{}, {}{csr_text}: saved from the console at step {}",
-            p.sample.material,
-            p.preparation.label(),
-            run.total_steps()
-        );
-        p.description = format!(
-            "Saved from the console in stage {} ({}), from the preset \"{}\"; \
-             `grainlab resume` continues it from its checkpoint.",
-            (run.current() + 1).min(run.stages().len()),
-            run.stage_name(),
-            self.preset.name
-        );
-        p
-    }
-
     fn save(&mut self) {
         let Some(run) = self.run.as_ref() else {
             return self.info(EventKind::Error, "nothing to save");
@@ -760,77 +593,5 @@ impl Worker {
         }
         self.stats.snapshots += 1;
         let _ = self.tx.send(snap);
-    }
-
-    fn status(&self, run: &Run, phase: Phase) -> Status {
-        let sim = run.sim();
-        let row = run.measure_now();
-        let template = cyclic_template(&self.preset);
-        let cyc = run.cyclic_stage().unwrap_or(&template);
-        let is_cycling = run.cycling();
-        // After the test, N and gamma stay at their values at its end.
-        let (cycle, gamma) = match (is_cycling, run.liquefaction()) {
-            (true, _) => (run.cycles(), row.gamma),
-            (false, Some(l)) => (
-                l.cycles,
-                run.history()
-                    .iter()
-                    .rev()
-                    .find(|r| r.stage == "cyclic")
-                    .map_or(0.0, |r| r.gamma),
-            ),
-            (false, None) => (0.0, 0.0),
-        };
-        Status {
-            material: self.preset.sample.material.clone(),
-            preparation: self.preset.preparation.name().into(),
-            stage: run.stage_name().into(),
-            stage_index: (run.current() + 1).min(run.stages().len()),
-            stages: run.stages().len(),
-            progress: run.stage_progress(),
-            result: run.result(),
-            plan: match (run.current_stage(), run.can_cycle()) {
-                // Finished and cycling is possible: say at which CSR `u`
-                // would cycle (the preset's cyclic stage, or the paper's
-                // Fig. 9b default), which `+`/`-` change first.
-                (None, Ok(())) => format!(
-                    "finished: start a new sample (p, c) or cycle it at CSR {:.3} (u; +/- first to change it)",
-                    run.pending_csr().unwrap_or(template.csr)
-                ),
-                _ => run.plan(),
-            },
-            // No void ratio before a pluviated sample has its box.
-            e: if run.stage_name() == "pluviate" {
-                Real::NAN
-            } else {
-                measure::void_ratio(sim).unwrap_or(Real::NAN)
-            },
-            z: measure::coordination(sim).z,
-            e_interior: row.e_interior,
-            z_mechanical: row.z_mechanical,
-            p: row.p,
-            q: row.q,
-            r_u: row.r_u,
-            gamma,
-            cycle,
-            csr: run.test_csr(),
-            pace: PACES[self.pace],
-            running_to: self.goal.map(|g| match g {
-                Goal::Reversal { .. } => "the next reversal",
-                Goal::StageEnd { .. } => "the end of the stage",
-            }),
-            has_box: run.stage_name() != "pluviate",
-            pending_csr: if is_cycling { run.pending_csr() } else { None },
-            p0: run.p0(),
-            ru_limit: cyc.ru_limit,
-            strain_limit: cyc.strain_limit,
-            dt: sim.dt(),
-            steps_per_s: self.rate.per_s,
-            time: run.total_time(),
-            steps: run.total_steps(),
-            grains: sim.grains().len(),
-            phase,
-            cycling: is_cycling,
-        }
     }
 }
