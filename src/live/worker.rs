@@ -342,6 +342,10 @@ impl Worker {
             }
         }
     }
+    fn active(&self) -> bool {
+        !self.paused && self.phase == Phase::Running && self.run.is_some()
+    }
+
     /// Runs the steps `how` asks for and records what happened.
     fn advance(&mut self, how: Steps) {
         let Some(run) = self.run.as_mut() else {

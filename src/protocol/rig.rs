@@ -43,11 +43,6 @@ impl Loading {
         (self.reversals as Real + self.half_progress) / 2.0
     }
 
-    /// Load cycles at the last reversal, in halves.
-    pub fn completed_cycles(&self) -> Real {
-        self.reversals as Real / 2.0
-    }
-
     /// Moves the current half cycle on to where the deviator `tau` (along
     /// the direction of loading) now is, never back.
     pub fn follow(&mut self, tau: Real, p0: Real) {
@@ -454,6 +449,6 @@ mod tests {
         assert!((held - 1.4).abs() < 1e-12, "{held}");
         l.follow(0.2 * tau, p0);
         assert_eq!(l.cycles(), held, "never backwards");
-        assert_eq!(l.completed_cycles(), 1.0);
+        assert_eq!(l.reversals, 2, "two half cycles completed");
     }
 }

@@ -410,8 +410,15 @@ impl Run {
     /// it by hand.
     pub fn plan(&self) -> String {
         let Some(stage) = self.current_stage() else {
+            // A finished run that can still be cycled has no cyclic stage
+            // (one that ran has a result), so `u` cycles it at a pending
+            // CSR or the cyclic stage's default (the paper's Fig. 9b).
             return match self.can_cycle() {
-                Ok(()) => "finished: start a new sample (p, c) or cycle it (u)".into(),
+                Ok(()) => format!(
+                    "finished: start a new sample (p, c) or cycle it at CSR {:.3} \
+                     (u; +/- first to change it)",
+                    self.pending_csr().unwrap_or(Cyclic::default().csr)
+                ),
                 Err(_) => "finished: start a new sample (p, c)".into(),
             };
         };

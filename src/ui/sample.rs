@@ -132,7 +132,7 @@ fn box_bounds(app: &App) -> Option<[Real; 4]> {
     if let Some(w) = app.walls {
         // While a pluviated sample falls, its box is far taller than the
         // grains: follow them, between the side walls and from the floor.
-        if app.status.stage == "pluviate" {
+        if !app.status.has_box {
             if let Some(g) = grain_extent(app) {
                 return Some([w[0], w[1], w[2], g[3].min(w[3]).max(w[2] + (w[1] - w[0]))]);
             }

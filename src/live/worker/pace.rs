@@ -52,9 +52,6 @@ impl Worker {
         None
     }
 
-    pub(super) fn active(&self) -> bool {
-        !self.paused && self.phase == Phase::Running && self.run.is_some()
-    }
     /// Runs towards `goal` for about 10 ms, exactly to it: one step at a
     /// time to a reversal, or to the end of the stage; pauses there.
     pub(super) fn advance_to(&mut self, goal: Goal) {

@@ -60,22 +60,8 @@ impl Worker {
             stages: run.stages().len(),
             progress: run.stage_progress(),
             result: run.result(),
-            plan: match (run.current_stage(), run.can_cycle()) {
-                // Finished and cycling is possible: say at which CSR `u`
-                // would cycle (the preset's cyclic stage, or the paper's
-                // Fig. 9b default), which `+`/`-` change first.
-                (None, Ok(())) => format!(
-                    "finished: start a new sample (p, c) or cycle it at CSR {:.3} (u; +/- first to change it)",
-                    run.pending_csr().unwrap_or(template.csr)
-                ),
-                _ => run.plan(),
-            },
-            // No void ratio before a pluviated sample has its box.
-            e: if run.stage_name() == "pluviate" {
-                Real::NAN
-            } else {
-                measure::void_ratio(sim).unwrap_or(Real::NAN)
-            },
+            plan: run.plan(),
+            e: measure::void_ratio(sim).unwrap_or(Real::NAN),
             z: measure::coordination(sim).z,
             e_interior: row.e_interior,
             z_mechanical: row.z_mechanical,
@@ -90,7 +76,8 @@ impl Worker {
                 Goal::Reversal { .. } => "the next reversal",
                 Goal::StageEnd { .. } => "the end of the stage",
             }),
-            has_box: run.stage_name() != "pluviate",
+            // A pluviated sample has its box once the fall is over.
+            has_box: !matches!(run.current_stage(), Some(StageSpec::Pluviate(_))),
             pending_csr: if is_cycling { run.pending_csr() } else { None },
             p0: run.p0(),
             ru_limit: cyc.ru_limit,
