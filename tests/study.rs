@@ -329,3 +329,68 @@ fn shipped_studies_make_their_presets() {
     }
     assert!(n >= 1);
 }
+
+#[test]
+fn a_study_without_factors_is_one_cell_and_writes_its_tests_curves() {
+    let d = dir("tests");
+    let study = d.join("study.toml");
+    let text = r#"
+name = "one cell"
+base = "base.toml"
+seeds = [1, 2]
+csr = [0.3]
+max_cycles = 5
+undrained = ["compression"]
+"#;
+    std::fs::write(&study, text).unwrap();
+    let out = d.join("out");
+    let said = ok(&[
+        "study",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(said.contains("1 cells, 4 runs to run"), "{said}");
+    let read = |f: &str| std::fs::read_to_string(out.join(f)).unwrap();
+    assert!(read("design.txt").contains("full factorial, 1 cells"));
+    assert!(read("effects.csv").contains("without factors has no effects"));
+    // The sweep's tables, the one cell under its preparation's name.
+    let csr_n = read("csr_n.csv");
+    let rows: Vec<&str> = csr_n.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "{csr_n}");
+    assert!(
+        rows.iter()
+            .all(|r| r.starts_with("circles,compaction,0.3,")),
+        "{csr_n}"
+    );
+    let crr = read("crr.csv");
+    assert!(
+        crr.lines()
+            .nth(1)
+            .unwrap()
+            .starts_with("circles,compaction,"),
+        "{crr}"
+    );
+    let row: Vec<&str> = crr.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(row[9], "2", "crr.csv: both samples' undrained tests: {crr}");
+    let undrained = read("undrained.csv");
+    assert_eq!(undrained.lines().count(), 3, "{undrained}");
+    // With a factor, each cell is a curve of its own.
+    let two = d.join("two.toml");
+    std::fs::write(
+        &two,
+        format!("{text}\n[[factor]]\nfield = \"engine.mu\"\nlevels = [0.25, 0.5]\n"),
+    )
+    .unwrap();
+    let out2 = d.join("out2");
+    ok(&[
+        "study",
+        two.to_str().unwrap(),
+        "--out",
+        out2.to_str().unwrap(),
+    ]);
+    let crr = std::fs::read_to_string(out2.join("crr.csv")).unwrap();
+    for cell in ["compaction_c00", "compaction_c01"] {
+        assert!(crr.contains(&format!("circles,{cell},")), "{crr}");
+    }
+}

@@ -37,8 +37,9 @@ pub struct StudySpec {
     /// Seeds: a count `N` (seeds 1 to N) or a list.
     #[serde(deserialize_with = "crate::sweep::seeds")]
     pub seeds: Vec<u64>,
-    /// The factors, in order (named A, B, … in the design).
-    #[serde(rename = "factor")]
+    /// The factors, in order (named A, B, … in the design); none: one
+    /// cell, the base preset over the materials and seeds.
+    #[serde(rename = "factor", default)]
     pub factors: Vec<FactorSpec>,
     /// Generators of a two-level fractional design (`"E = ABC"`); none: the
     /// full factorial.
@@ -145,10 +146,8 @@ impl Study {
             line: None,
             message: m,
         };
-        if spec.factors.is_empty() || spec.seeds.is_empty() {
-            return Err(bad(
-                "factor and seeds must each have at least one entry".into()
-            ));
+        if spec.seeds.is_empty() {
+            return Err(bad("seeds: list at least one seed".into()));
         }
         for (i, f) in spec.factors.iter().enumerate() {
             if f.levels.len() < 2 {

@@ -7,7 +7,9 @@
 //! interactions on each of the study's responses, per material and test, with
 //! bootstrap 95 % intervals and, for a fraction, the aliases); and
 //! `design.txt` (factors, cells, generators, defining relation,
-//! resolution). All written atomically.
+//! resolution); with cyclic or undrained tests, the sweep's tables of
+//! them (`crr.csv` and the rest), each cell a preparation. All written
+//! atomically.
 
 use super::design::{self, Design};
 use super::effects::{contrast, effects};
@@ -16,7 +18,7 @@ use crate::io::output::write_atomic;
 use crate::math::Real;
 use crate::sweep::Test;
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Seed of the effects' bootstrap.
 const BOOTSTRAP_SEED: u64 = 2024;
@@ -31,6 +33,8 @@ pub struct Row {
     pub status: String,
     /// Every number of its summary, flattened (`fabric.rattlers`).
     pub numbers: BTreeMap<String, Real>,
+    /// The directory holding it (`None`: missing).
+    pub dir: Option<PathBuf>,
 }
 
 /// Summary keys left out of the table: lists, text, the wall time (not
@@ -70,22 +74,25 @@ pub fn collect(study: &Study, dirs: &[&Path]) -> Vec<Row> {
         .plan()
         .into_iter()
         .map(|plan| {
-            let summary = dirs.iter().find_map(|d| {
-                let t = std::fs::read_to_string(d.join(&plan.key).join("summary.json")).ok()?;
-                serde_json::from_str::<serde_json::Value>(&t).ok()
+            let found = dirs.iter().find_map(|d| {
+                let dir = d.join(&plan.key);
+                let t = std::fs::read_to_string(dir.join("summary.json")).ok()?;
+                Some((dir, serde_json::from_str::<serde_json::Value>(&t).ok()?))
             });
-            let (status, numbers) = match summary {
-                None => ("missing".to_string(), BTreeMap::new()),
-                Some(v) => {
+            let (status, numbers, dir) = match found {
+                None => ("missing".to_string(), BTreeMap::new(), None),
+                Some((dir, v)) => {
                     let mut n = BTreeMap::new();
                     flatten("", &v, &mut n);
-                    (v["status"].as_str().unwrap_or("unknown").to_string(), n)
+                    let status = v["status"].as_str().unwrap_or("unknown").to_string();
+                    (status, n, Some(dir))
                 }
             };
             Row {
                 plan,
                 status,
                 numbers,
+                dir,
             }
         })
         .collect()
@@ -178,6 +185,10 @@ pub fn effects_csv(study: &Study, rows: &[Row]) -> String {
     let spec = &study.spec;
     let mut s =
         String::from("material,test,response,effect,fields,estimate,lo95,hi95,runs,aliases\n");
+    if spec.factors.is_empty() {
+        s += "# a study without factors has no effects\n";
+        return s;
+    }
     if spec.factors.iter().any(|f| f.levels.len() != 2) {
         s += "# effects are estimated for two-level factors only\n";
         return s;
@@ -368,14 +379,39 @@ pub fn design_txt(study: &Study) -> String {
     s
 }
 
+/// The sweep's tables of a study's cyclic and undrained tests: each cell
+/// a preparation of its own (`pluviation_c03`; the preparation alone when
+/// the study has one cell).
+pub fn test_results(study: &Study, rows: &[Row]) -> crate::sweep::Results {
+    let runs: Vec<(PathBuf, String)> = rows
+        .iter()
+        .filter(|r| r.plan.test != Test::Preset)
+        .filter_map(|r| {
+            let suffix = if study.cells.len() > 1 {
+                format!("_c{:02}", r.plan.cell)
+            } else {
+                String::new()
+            };
+            Some((r.dir.clone()?, suffix))
+        })
+        .collect();
+    crate::sweep::read_runs(&runs)
+}
+
 /// Writes `runs.csv`, `cells.csv`, `contrasts.csv`, `effects.csv`,
-/// `design.txt` and `study.toml` (the
-/// study file, for `study merge`) into `into`.
+/// `design.txt` and `study.toml` (the study file, for `study merge`) into
+/// `into`; and for a study with cyclic or undrained tests the sweep's
+/// tables (`csr_n.csv`, `csr_n_summary.csv`, `crr.csv`, `undrained.csv`
+/// and the CSR–N figures), each cell a preparation of its own.
 pub fn write(study: &Study, rows: &[Row], into: &Path) -> std::io::Result<()> {
     write_atomic(&into.join("study.toml"), &study.text)?;
     write_atomic(&into.join("design.txt"), &design_txt(study))?;
     write_atomic(&into.join("runs.csv"), &runs_csv(study, rows))?;
     write_atomic(&into.join("cells.csv"), &cells_csv(study, rows))?;
     write_atomic(&into.join("contrasts.csv"), &contrasts_csv(study, rows))?;
-    write_atomic(&into.join("effects.csv"), &effects_csv(study, rows))
+    write_atomic(&into.join("effects.csv"), &effects_csv(study, rows))?;
+    if !study.spec.csr.is_empty() || !study.spec.undrained.is_empty() {
+        crate::sweep::write_results(&test_results(study, rows), into)?;
+    }
+    Ok(())
 }

@@ -10,7 +10,7 @@ mod results;
 mod run;
 
 pub use results::{
-    collect, crr_csv, summary_csv, write_results, Outcome, Results, UndrainedOutcome,
+    collect, crr_csv, read_runs, summary_csv, write_results, Outcome, Results, UndrainedOutcome,
 };
 pub use run::{by_sample, outcome, pending, pending_jobs, run, run_jobs, run_sample, Done, Ended};
 

@@ -66,7 +66,7 @@ pub struct Results {
 
 /// Reads the outcome of every job directory under `dirs`.
 pub fn collect(dirs: &[PathBuf]) -> Results {
-    let mut out = Results::default();
+    let mut runs = Vec::new();
     for d in dirs {
         let Ok(rd) = std::fs::read_dir(d) else {
             continue;
@@ -76,63 +76,72 @@ pub fn collect(dirs: &[PathBuf]) -> Results {
             .filter(|p| p.join("summary.json").exists())
             .collect();
         entries.sort();
-        for e in entries {
-            let Ok(v) = std::fs::read_to_string(e.join("summary.json"))
-                .map(|t| serde_json::from_str::<serde_json::Value>(&t).unwrap_or_default())
-            else {
-                continue;
-            };
-            let Ok(p) = std::fs::read_to_string(e.join("preset.toml")) else {
-                continue;
-            };
-            let Ok(preset) = toml::from_str::<Preset>(&p) else {
-                continue;
-            };
-            let status = v["status"].as_str().unwrap_or("").to_string();
-            let material = preset.sample.material.clone();
-            let preparation = preset.preparation.label().to_string();
-            let f = |x: &serde_json::Value| x.as_f64().unwrap_or(Real::NAN);
-            for s in &preset.stages {
-                match s {
-                    StageSpec::Cyclic(c) => {
-                        let l = &v["liquefaction"];
-                        out.cyclic.push(Outcome {
-                            material: material.clone(),
-                            preparation: preparation.clone(),
-                            csr: c.csr,
-                            seed: preset.seed,
-                            e0: f(&l["e0"]),
-                            n: f(&l["cycles"]),
-                            criterion: if status == "finished" {
-                                l["criterion"].as_str().unwrap_or("none").to_string()
-                            } else {
-                                status.clone()
-                            },
-                        })
-                    }
-                    StageSpec::Undrained(u) => {
-                        let r = &v["undrained"];
-                        let p0 = f(&r["p0"]);
-                        let stages = v["stages"].as_array();
-                        // The last preparation stage's e: where shearing began.
-                        let e0 = stages
-                            .and_then(|s| s.len().checked_sub(2).and_then(|k| s.get(k)))
-                            .map_or(Real::NAN, |s| f(&s["e"]));
-                        out.undrained.push(UndrainedOutcome {
-                            material: material.clone(),
-                            preparation: preparation.clone(),
-                            direction: u.direction.name().to_string(),
-                            seed: preset.seed,
-                            e0,
-                            peak_q: f(&r["peak"]["q"]).abs() / p0,
-                            peak_gamma: f(&r["peak"]["gamma"]).abs(),
-                            pt_p: f(&r["phase_transformation"]["p"]) / p0,
-                            end_q: f(&r["end"]["q"]).abs() / p0,
-                            status: status.clone(),
-                        })
-                    }
-                    _ => {}
+        runs.extend(entries.into_iter().map(|e| (e, String::new())));
+    }
+    read_runs(&runs)
+}
+
+/// Reads the outcome of each run directory, its preparation labelled by
+/// its preset's preparation followed by the run's suffix (a study's cell,
+/// `_c03`, so that each cell is a curve of its own).
+pub fn read_runs(runs: &[(PathBuf, String)]) -> Results {
+    let mut out = Results::default();
+    for (e, suffix) in runs {
+        let Ok(v) = std::fs::read_to_string(e.join("summary.json"))
+            .map(|t| serde_json::from_str::<serde_json::Value>(&t).unwrap_or_default())
+        else {
+            continue;
+        };
+        let Ok(p) = std::fs::read_to_string(e.join("preset.toml")) else {
+            continue;
+        };
+        let Ok(preset) = toml::from_str::<Preset>(&p) else {
+            continue;
+        };
+        let status = v["status"].as_str().unwrap_or("").to_string();
+        let material = preset.sample.material.clone();
+        let preparation = format!("{}{suffix}", preset.preparation.label());
+        let f = |x: &serde_json::Value| x.as_f64().unwrap_or(Real::NAN);
+        for s in &preset.stages {
+            match s {
+                StageSpec::Cyclic(c) => {
+                    let l = &v["liquefaction"];
+                    out.cyclic.push(Outcome {
+                        material: material.clone(),
+                        preparation: preparation.clone(),
+                        csr: c.csr,
+                        seed: preset.seed,
+                        e0: f(&l["e0"]),
+                        n: f(&l["cycles"]),
+                        criterion: if status == "finished" {
+                            l["criterion"].as_str().unwrap_or("none").to_string()
+                        } else {
+                            status.clone()
+                        },
+                    })
                 }
+                StageSpec::Undrained(u) => {
+                    let r = &v["undrained"];
+                    let p0 = f(&r["p0"]);
+                    let stages = v["stages"].as_array();
+                    // The last preparation stage's e: where shearing began.
+                    let e0 = stages
+                        .and_then(|s| s.len().checked_sub(2).and_then(|k| s.get(k)))
+                        .map_or(Real::NAN, |s| f(&s["e"]));
+                    out.undrained.push(UndrainedOutcome {
+                        material: material.clone(),
+                        preparation: preparation.clone(),
+                        direction: u.direction.name().to_string(),
+                        seed: preset.seed,
+                        e0,
+                        peak_q: f(&r["peak"]["q"]).abs() / p0,
+                        peak_gamma: f(&r["peak"]["gamma"]).abs(),
+                        pt_p: f(&r["phase_transformation"]["p"]) / p0,
+                        end_q: f(&r["end"]["q"]).abs() / p0,
+                        status: status.clone(),
+                    })
+                }
+                _ => {}
             }
         }
     }
