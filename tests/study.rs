@@ -394,3 +394,62 @@ undrained = ["compression"]
         assert!(crr.contains(&format!("circles,{cell},")), "{crr}");
     }
 }
+
+/// The contrast's effects, from a synthetic table: angular minus rounded
+/// e is 0.03 + 0.01 at the second size (so the size factor's effect on the
+/// contrast is 0.02), whatever the damping, which moves both materials.
+#[test]
+fn contrast_effects_say_which_factor_drives_the_contrast() {
+    let text = r#"
+name = "sizes"
+base = "teaching_liquefaction"
+materials = ["glass_beads", "ottawa_angular"]
+seeds = [1, 2, 3]
+[contrast]
+plus = ["ottawa_angular"]
+minus = ["glass_beads"]
+[[factor]]
+field = "sample"
+levels = [{ width = 3e-3, height = 3e-3 }, { width = 4e-3, height = 4e-3 }]
+[[factor]]
+field = "engine.damping"
+levels = [{ beta = 0.0 }, { beta = 0.7, limit = true }]
+"#;
+    let s = Study::parse(text, Path::new("sizes.toml")).unwrap();
+    let rows: Vec<table::Row> = s
+        .plan()
+        .into_iter()
+        .map(|plan| {
+            let c = &s.cells[plan.cell];
+            let x = |l: usize| if l == 1 { 1.0 } else { -1.0 };
+            let jitter = 0.001 * (plan.seed as f64 - 2.0);
+            let e = if plan.material == "ottawa_angular" {
+                0.28 + 0.01 * x(c[0]) + 0.005 * x(c[1])
+            } else {
+                0.25 + 0.005 * x(c[1])
+            } + jitter;
+            table::Row {
+                plan,
+                status: "finished".into(),
+                numbers: [("e".to_string(), e)].into_iter().collect(),
+                dir: None,
+            }
+        })
+        .collect();
+    let csv = table::contrast_effects_csv(&s, &rows);
+    let field = |effect: &str, k: usize| -> f64 {
+        let line = csv
+            .lines()
+            .find(|l| l.split(',').nth(2) == Some(effect))
+            .unwrap_or_else(|| panic!("no effect {effect}: {csv}"));
+        line.split(',').nth(k).unwrap().parse().unwrap()
+    };
+    assert!((field("A", 4) - 0.02).abs() < 1e-12, "{csv}");
+    assert!(field("B", 4).abs() < 1e-12, "{csv}");
+    assert!(field("AB", 4).abs() < 1e-12, "{csv}");
+    assert_eq!(
+        field("A", 7),
+        24.0,
+        "runs: 2 materials x 4 cells x 3 seeds: {csv}"
+    );
+}

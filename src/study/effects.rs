@@ -41,14 +41,28 @@ fn sign(cell: &[usize], effect: &BTreeSet<usize>) -> Real {
 /// left out). `None` when some cell has no run, so no contrast is
 /// balanced.
 pub fn effects(cells: &[Vec<usize>], runs: &[(usize, Real)], seed: u64) -> Option<Vec<Effect>> {
-    let k = cells.first()?.len();
     let mut by_cell: Vec<Vec<Real>> = vec![Vec::new(); cells.len()];
     for &(c, y) in runs {
         if y.is_finite() {
             by_cell[c].push(y);
         }
     }
-    if by_cell.iter().any(Vec::is_empty) {
+    let groups: Vec<Vec<(Real, Vec<Real>)>> = by_cell.into_iter().map(|v| vec![(1.0, v)]).collect();
+    weighted_effects(cells, &groups, seed)
+}
+
+/// The effects on a combination of groups: each cell's value is the sum
+/// of its groups' weights times their mean (a material contrast: the
+/// `plus` materials at +1/n, the `minus` ones at −1/m), the bootstrap
+/// resampling the runs within each group. `None` when some group has no
+/// run.
+pub fn weighted_effects(
+    cells: &[Vec<usize>],
+    groups: &[Vec<(Real, Vec<Real>)>],
+    seed: u64,
+) -> Option<Vec<Effect>> {
+    let k = cells.first()?.len();
+    if groups.iter().flatten().any(|(_, v)| v.is_empty()) {
         return None;
     }
     let mut list: Vec<BTreeSet<usize>> = (0..k).map(|i| BTreeSet::from([i])).collect();
@@ -71,18 +85,24 @@ pub fn effects(cells: &[Vec<usize>], runs: &[(usize, Real)], seed: u64) -> Optio
         plus / np as Real - minus / nm as Real
     };
     let mean = |v: &[Real]| v.iter().sum::<Real>() / v.len() as Real;
-    let means: Vec<Real> = by_cell.iter().map(|v| mean(v)).collect();
+    let value = |g: &[(Real, Vec<Real>)]| g.iter().map(|(w, v)| w * mean(v)).sum::<Real>();
+    let means: Vec<Real> = groups.iter().map(|g| value(g)).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut draws: Vec<Vec<Real>> = vec![Vec::with_capacity(BOOTSTRAP); list.len()];
-    let resamplable = by_cell.iter().any(|v| v.len() > 1);
+    let resamplable = groups.iter().flatten().any(|(_, v)| v.len() > 1);
     if resamplable {
         let mut resampled = vec![0.0; cells.len()];
         for _ in 0..BOOTSTRAP {
-            for (m, v) in resampled.iter_mut().zip(&by_cell) {
-                *m = (0..v.len())
-                    .map(|_| v[rng.random_range(0..v.len())])
-                    .sum::<Real>()
-                    / v.len() as Real;
+            for (m, g) in resampled.iter_mut().zip(groups) {
+                *m = g
+                    .iter()
+                    .map(|(w, v)| {
+                        w * ((0..v.len())
+                            .map(|_| v[rng.random_range(0..v.len())])
+                            .sum::<Real>()
+                            / v.len() as Real)
+                    })
+                    .sum::<Real>();
             }
             for (d, e) in draws.iter_mut().zip(&list) {
                 d.push(contrast(&resampled, e));
@@ -231,5 +251,51 @@ mod tests {
         let e = contrast(&[b], &[c], 1).unwrap();
         assert!(e.interval.0 < 0.0 && 0.0 < e.interval.1, "{e:?}");
         assert!(contrast(&[vec![]], &[vec![1.0]], 1).is_none());
+    }
+
+    /// A contrast that grows with A only: plus = 0.28 + 0.01·A + 0.01·B,
+    /// minus = 0.25 + 0.01·B (coded ±1, noise sd 0.002, 5 runs a group):
+    /// the contrast's A effect is 0.02 with an interval excluding zero, B's
+    /// and AB's are zero although B moves both materials.
+    #[test]
+    fn effects_on_a_contrast_are_recovered() {
+        let cells = Design::Full.cells(&[2, 2]);
+        let x = |l: usize| if l == 1 { 1.0 } else { -1.0 };
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let mut runs = |m: Real| -> Vec<Real> {
+            (0..5)
+                .map(|_| m + 0.002 * ((0..12).map(|_| rng.random::<Real>()).sum::<Real>() - 6.0))
+                .collect()
+        };
+        let groups: Vec<Vec<(Real, Vec<Real>)>> = cells
+            .iter()
+            .map(|c| {
+                let plus = 0.28 + 0.01 * x(c[0]) + 0.01 * x(c[1]);
+                let minus = 0.25 + 0.01 * x(c[1]);
+                vec![(1.0, runs(plus)), (-1.0, runs(minus))]
+            })
+            .collect();
+        let e = weighted_effects(&cells, &groups, 1).unwrap();
+        let get = |f: &[usize]| {
+            let f: BTreeSet<usize> = f.iter().copied().collect();
+            e.iter().find(|x| x.factors == f).unwrap().clone()
+        };
+        // The estimates' sd is about 0.0013: bounds of 4 sd.
+        let a = get(&[0]);
+        assert!((a.estimate - 0.02).abs() < 0.005, "{a:?}");
+        assert!(
+            a.interval.0 > 0.0 && a.interval.0 < a.estimate && a.estimate < a.interval.1,
+            "{a:?}"
+        );
+        for f in [&[1][..], &[0, 1]] {
+            let g = get(f);
+            assert!(g.estimate.abs() < 0.005, "{f:?}: {g:?}");
+        }
+        let mut short = groups.clone();
+        short[2][1].1.clear();
+        assert!(
+            weighted_effects(&cells, &short, 1).is_none(),
+            "a group without runs"
+        );
     }
 }

@@ -6,13 +6,14 @@
 //! cell, with its interval); `effects.csv` (each factor's main effect and the two-factor
 //! interactions on each of the study's responses, per material and test, with
 //! bootstrap 95 % intervals and, for a fraction, the aliases); and
+//! `contrast_effects.csv` (the same effects on the material contrast);
 //! `design.txt` (factors, cells, generators, defining relation,
 //! resolution); with cyclic or undrained tests, the sweep's tables of
 //! them (`crr.csv` and the rest), each cell a preparation. All written
 //! atomically.
 
 use super::design::{self, Design};
-use super::effects::{contrast, effects};
+use super::effects::{contrast, effects, weighted_effects};
 use super::{Plan, Study};
 use crate::io::output::write_atomic;
 use crate::math::Real;
@@ -179,55 +180,131 @@ fn values(
         .collect()
 }
 
+/// Why a study has no effects, if it has none: no factors, or a factor
+/// of more than two levels.
+fn no_effects(study: &Study) -> Option<&'static str> {
+    let f = &study.spec.factors;
+    if f.is_empty() {
+        Some("# a study without factors has no effects\n")
+    } else if f.iter().any(|f| f.levels.len() != 2) {
+        Some("# effects are estimated for two-level factors only\n")
+    } else {
+        None
+    }
+}
+
+/// The lines of `effects`, each after `head`, `runs` the runs behind them.
+fn effect_lines(
+    study: &Study,
+    head: &str,
+    list: Vec<super::effects::Effect>,
+    runs: usize,
+) -> String {
+    let spec = &study.spec;
+    let mut s = String::new();
+    for e in list {
+        let fields = e
+            .factors
+            .iter()
+            .map(|&i| spec.factors[i].field.as_str())
+            .collect::<Vec<_>>()
+            .join(" x ");
+        let aliases = study
+            .design
+            .aliases(&e.factors)
+            .iter()
+            .map(design::word)
+            .collect::<Vec<_>>()
+            .join(" = ");
+        s += &format!(
+            "{head},{},{},{},{},{},{runs},{aliases}\n",
+            design::word(&e.factors),
+            quote(&fields),
+            e.estimate,
+            e.interval.0,
+            e.interval.1,
+        );
+    }
+    s
+}
+
 /// `effects.csv`: per material, test and response, the effects (two-level
 /// studies only: otherwise a line saying why).
 pub fn effects_csv(study: &Study, rows: &[Row]) -> String {
-    let spec = &study.spec;
     let mut s =
         String::from("material,test,response,effect,fields,estimate,lo95,hi95,runs,aliases\n");
-    if spec.factors.is_empty() {
-        s += "# a study without factors has no effects\n";
-        return s;
-    }
-    if spec.factors.iter().any(|f| f.levels.len() != 2) {
-        s += "# effects are estimated for two-level factors only\n";
-        return s;
+    if let Some(why) = no_effects(study) {
+        return s + why;
     }
     for (material, test) in groups(rows) {
-        for response in &spec.responses {
+        for response in &study.spec.responses {
             let runs = values(rows, &material, test, None, response);
             let head = format!("{},{},{}", material, quote(&test_label(test)), response);
-            let Some(list) = effects(&study.cells, &runs, BOOTSTRAP_SEED) else {
-                s += &format!(
-                    "{head},,,,,,{},\"some cell has no finished run\"\n",
-                    runs.len()
-                );
-                continue;
+            match effects(&study.cells, &runs, BOOTSTRAP_SEED) {
+                None => {
+                    s += &format!(
+                        "{head},,,,,,{},\"some cell has no finished run\"\n",
+                        runs.len()
+                    )
+                }
+                Some(list) => s += &effect_lines(study, &head, list, runs.len()),
+            }
+        }
+    }
+    s
+}
+
+/// `contrast_effects.csv`: with a `[contrast]`, per test and response,
+/// every main effect and two-factor interaction on the contrast itself
+/// (each cell's plus materials' mean minus its minus ones'): which factors
+/// drive it, with bootstrap intervals resampling each material's runs in
+/// each cell, and the aliases.
+pub fn contrast_effects_csv(study: &Study, rows: &[Row]) -> String {
+    let mut s = String::from("test,response,effect,fields,estimate,lo95,hi95,runs,aliases\n");
+    let Some(c) = &study.spec.contrast else {
+        return s;
+    };
+    if let Some(why) = no_effects(study) {
+        return s + why;
+    }
+    let mut tests: Vec<Test> = Vec::new();
+    for r in rows {
+        if !tests.contains(&r.plan.test) {
+            tests.push(r.plan.test);
+        }
+    }
+    for &test in &tests {
+        for response in &study.spec.responses {
+            let head = format!("{},{response}", quote(&test_label(test)));
+            let side = |ms: &[String], w: Real, cell: usize| -> Vec<(Real, Vec<Real>)> {
+                ms.iter()
+                    .map(|m| {
+                        let v = values(rows, m, test, Some(cell), response);
+                        (
+                            w,
+                            v.into_iter()
+                                .map(|x| x.1)
+                                .filter(|y| y.is_finite())
+                                .collect(),
+                        )
+                    })
+                    .collect()
             };
-            for e in list {
-                let fields = e
-                    .factors
-                    .iter()
-                    .map(|&i| spec.factors[i].field.as_str())
-                    .collect::<Vec<_>>()
-                    .join(" x ");
-                let aliases = study
-                    .design
-                    .aliases(&e.factors)
-                    .iter()
-                    .map(design::word)
-                    .collect::<Vec<_>>()
-                    .join(" = ");
-                s += &format!(
-                    "{head},{},{},{},{},{},{},{}\n",
-                    design::word(&e.factors),
-                    quote(&fields),
-                    e.estimate,
-                    e.interval.0,
-                    e.interval.1,
-                    runs.len(),
-                    aliases
-                );
+            let groups: Vec<Vec<(Real, Vec<Real>)>> = (0..study.cells.len())
+                .map(|cell| {
+                    let mut g = side(&c.plus, 1.0 / c.plus.len() as Real, cell);
+                    g.extend(side(&c.minus, -1.0 / c.minus.len() as Real, cell));
+                    g
+                })
+                .collect();
+            let runs: usize = groups.iter().flatten().map(|(_, v)| v.len()).sum();
+            match weighted_effects(&study.cells, &groups, BOOTSTRAP_SEED) {
+                None => {
+                    s += &format!(
+                        "{head},,,,,,{runs},\"some material has no finished run in some cell\"\n"
+                    )
+                }
+                Some(list) => s += &effect_lines(study, &head, list, runs),
             }
         }
     }
@@ -399,7 +476,7 @@ pub fn test_results(study: &Study, rows: &[Row]) -> crate::sweep::Results {
 }
 
 /// Writes `runs.csv`, `cells.csv`, `contrasts.csv`, `effects.csv`,
-/// `design.txt` and `study.toml` (the study file, for `study merge`) into
+/// `contrast_effects.csv`, `design.txt` and `study.toml` (the study file, for `study merge`) into
 /// `into`; and for a study with cyclic or undrained tests the sweep's
 /// tables (`csr_n.csv`, `csr_n_summary.csv`, `crr.csv`, `undrained.csv`
 /// and the CSR–N figures), each cell a preparation of its own.
@@ -410,6 +487,10 @@ pub fn write(study: &Study, rows: &[Row], into: &Path) -> std::io::Result<()> {
     write_atomic(&into.join("cells.csv"), &cells_csv(study, rows))?;
     write_atomic(&into.join("contrasts.csv"), &contrasts_csv(study, rows))?;
     write_atomic(&into.join("effects.csv"), &effects_csv(study, rows))?;
+    write_atomic(
+        &into.join("contrast_effects.csv"),
+        &contrast_effects_csv(study, rows),
+    )?;
     if !study.spec.csr.is_empty() || !study.spec.undrained.is_empty() {
         crate::sweep::write_results(&test_results(study, rows), into)?;
     }
