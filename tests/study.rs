@@ -4,9 +4,10 @@
 //! shards merged give the whole study's tables; a fraction's design says
 //! its generators' aliasing; bad factors are named.
 
+mod common;
+
 use grainlab::study::{table, Study};
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// A tiny base preset: a 2.5 mm box of circles, compacted, consolidated.
 const BASE: &str = r#"
@@ -42,27 +43,18 @@ field = "consolidation.p0"
 levels = [40e3, 60e3]
 "#;
 
-fn grainlab(args: &[&str]) -> (Option<i32>, String) {
-    let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("shape_library");
-    let out = Command::new(env!("CARGO_BIN_EXE_grainlab"))
-        .args(args)
-        .arg("--library")
-        .arg(lib)
-        .output()
-        .unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stderr),
-        String::from_utf8_lossy(&out.stdout)
-    );
-    (out.status.code(), text)
-}
+/// Two two-level factors of the studies on built-in presets: the sample's
+/// size (a table level) and the dashpot.
+const SIZES: &str = r#"
+[[factor]]
+field = "sample"
+levels = [{ width = 3e-3, height = 3e-3 }, { width = 4e-3, height = 4e-3 }]
+[[factor]]
+field = "engine.damping"
+levels = [{ beta = 0.0 }, { beta = 0.7, limit = true }]
+"#;
 
-fn ok(args: &[&str]) -> String {
-    let (code, text) = grainlab(args);
-    assert_eq!(code, Some(0), "{args:?}: {text}");
-    text
-}
+use common::{grainlab_cli as grainlab, grainlab_ok as ok};
 
 fn dir(tag: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("grainlab-study-{tag}-{}", std::process::id()));
@@ -246,6 +238,14 @@ fn bad_factors_are_named() {
             STUDY.replace("seeds = [2]", "seeds = [2]\ncolour = 1"),
             "colour",
         ),
+        (
+            format!("{STUDY}\n[set]\n\"engine.kn\" = -5.0\n"),
+            "engine.kn",
+        ),
+        (
+            format!("{STUDY}\n[set]\n\"engine.mu\" = 0.3\n"),
+            "`engine.mu` is also factor A",
+        ),
     ] {
         std::fs::write(&study, &text).unwrap();
         let (code, msg) = grainlab(&[
@@ -265,20 +265,18 @@ fn bad_factors_are_named() {
 
 #[test]
 fn a_table_level_sets_several_fields_and_keeps_the_rest() {
-    let text = r#"
+    let text = format!(
+        r#"
 name = "sizes"
 base = "teaching_liquefaction"
 materials = ["glass_beads", "ottawa_angular"]
 seeds = [1, 2]
 csr = [0.1, 0.2]
-[[factor]]
-field = "sample"
-levels = [{ width = 3e-3, height = 3e-3 }, { width = 4e-3, height = 4e-3 }]
-[[factor]]
-field = "engine.damping"
-levels = [{ beta = 0.0 }, { beta = 0.7, limit = true }]
-"#;
-    let s = Study::parse(text, Path::new("sizes.toml")).unwrap();
+[set]
+"engine.mu" = 0.3
+{SIZES}"#
+    );
+    let s = Study::parse(&text, Path::new("sizes.toml")).unwrap();
     let bad =
         format!("{text}\n[contrast]\nplus = [\"daytona_beach\"]\nminus = [\"glass_beads\"]\n");
     let e = Study::parse(&bad, Path::new("sizes.toml"))
@@ -308,6 +306,7 @@ levels = [{ beta = 0.0 }, { beta = 0.7, limit = true }]
     let damping = j.preset.engine.damping;
     assert_eq!((damping.beta, damping.limit), (Some(0.7), true));
     assert!(!j.preset.output.svg, "studies write no figures of samples");
+    assert_eq!(j.preset.engine.mu, 0.3, "[set] applies to every run");
     // The base's other sample fields are kept.
     let base = grainlab::io::preset::Preset::open(Path::new("teaching_liquefaction"))
         .unwrap()
@@ -400,7 +399,8 @@ undrained = ["compression"]
 /// contrast is 0.02), whatever the damping, which moves both materials.
 #[test]
 fn contrast_effects_say_which_factor_drives_the_contrast() {
-    let text = r#"
+    let text = format!(
+        r#"
 name = "sizes"
 base = "teaching_liquefaction"
 materials = ["glass_beads", "ottawa_angular"]
@@ -408,14 +408,9 @@ seeds = [1, 2, 3]
 [contrast]
 plus = ["ottawa_angular"]
 minus = ["glass_beads"]
-[[factor]]
-field = "sample"
-levels = [{ width = 3e-3, height = 3e-3 }, { width = 4e-3, height = 4e-3 }]
-[[factor]]
-field = "engine.damping"
-levels = [{ beta = 0.0 }, { beta = 0.7, limit = true }]
-"#;
-    let s = Study::parse(text, Path::new("sizes.toml")).unwrap();
+{SIZES}"#
+    );
+    let s = Study::parse(&text, Path::new("sizes.toml")).unwrap();
     let rows: Vec<table::Row> = s
         .plan()
         .into_iter()

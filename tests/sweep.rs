@@ -19,24 +19,7 @@ size = 2.5e-3
 "#;
 
 fn grainlab(args: &[&str]) -> String {
-    let lib = Path::new(env!("CARGO_MANIFEST_DIR")).join("shape_library");
-    let out = Command::new(env!("CARGO_BIN_EXE_grainlab"))
-        .args(args)
-        .arg("--library")
-        .arg(lib)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    // Progress goes to stderr, the closing line to stdout: both are read.
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stderr),
-        String::from_utf8_lossy(&out.stdout)
-    )
+    common::grainlab_ok(args)
 }
 
 fn dir(tag: &str) -> PathBuf {

@@ -37,6 +37,12 @@ pub struct StudySpec {
     /// Seeds: a count `N` (seeds 1 to N) or a list.
     #[serde(deserialize_with = "crate::sweep::seeds")]
     pub seeds: Vec<u64>,
+    /// Fields set in every run, before the factors' levels: dotted field
+    /// to value (`"sample.fit" = "inscribed"`; a table merged as a level
+    /// is). A study's fixed settings, such as the cell an earlier study
+    /// picked.
+    #[serde(default)]
+    pub set: toml::Table,
     /// The factors, in order (named A, B, … in the design); none: one
     /// cell, the base preset over the materials and seeds.
     #[serde(rename = "factor", default)]
@@ -169,6 +175,22 @@ impl Study {
                     "factor {}: `{}` is set by the study itself (seeds, materials)",
                     design::letter(i),
                     f.field
+                )));
+            }
+        }
+        for field in spec.set.keys() {
+            if field.split('.').any(str::is_empty) {
+                return Err(bad(format!("set: `{field}` is not a dotted preset field")));
+            }
+            if ["seed", "sample.material", "name"].contains(&field.as_str()) {
+                return Err(bad(format!(
+                    "set: `{field}` is set by the study itself (seeds, materials)"
+                )));
+            }
+            if let Some(i) = spec.factors.iter().position(|f| &f.field == field) {
+                return Err(bad(format!(
+                    "set: `{field}` is also factor {}: a field is either set or varied",
+                    design::letter(i)
                 )));
             }
         }
@@ -306,6 +328,10 @@ impl Study {
         let mut out = Vec::new();
         for p in self.plan() {
             let mut t = base.clone();
+            for (field, v) in &self.spec.set {
+                set(&mut t, field, v.clone())
+                    .map_err(|m| self.blame(format!("set: {field}: {m}")))?;
+            }
             for (f, factor) in self.spec.factors.iter().enumerate() {
                 let v = factor.levels[self.cells[p.cell][f]].clone();
                 set(&mut t, &factor.field, v).map_err(|m| {

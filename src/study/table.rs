@@ -418,6 +418,12 @@ pub fn contrasts_csv(study: &Study, rows: &[Row]) -> String {
 pub fn design_txt(study: &Study) -> String {
     let spec = &study.spec;
     let mut s = format!("study: {}\nbase: {}\n", spec.name, spec.base.display());
+    if !spec.set.is_empty() {
+        s += "set in every run:\n";
+        for (field, v) in &spec.set {
+            s += &format!("  {field} = {v}\n");
+        }
+    }
     s += "factors:\n";
     for (i, f) in spec.factors.iter().enumerate() {
         let levels: Vec<String> = f.levels.iter().map(ToString::to_string).collect();

@@ -219,3 +219,29 @@ pub fn physics(text: &str) -> serde_json::Value {
     strip(&mut v);
     v
 }
+
+/// Runs the `grainlab` binary with `args` and the shipped shape library:
+/// its exit code and its stderr then stdout (progress goes to stderr, the
+/// closing line to stdout: both are read).
+pub fn grainlab_cli(args: &[&str]) -> (Option<i32>, String) {
+    let lib = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shape_library");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_grainlab"))
+        .args(args)
+        .arg("--library")
+        .arg(lib)
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stderr),
+        String::from_utf8_lossy(&out.stdout)
+    );
+    (out.status.code(), text)
+}
+
+/// [`grainlab_cli`] that must succeed: its output.
+pub fn grainlab_ok(args: &[&str]) -> String {
+    let (code, text) = grainlab_cli(args);
+    assert_eq!(code, Some(0), "{args:?}: {text}");
+    text
+}
