@@ -109,9 +109,18 @@ impl NormalDamping {
         if self == NormalDamping::None {
             return 1.0;
         }
-        let b = self.fraction(m, k);
-        (1.0 + b * b).sqrt() - b
+        leapfrog_scale(self.fraction(m, k))
     }
+}
+
+/// The leapfrog's stable step of a damped oscillator of damping ratio
+/// `zeta` against the undamped one's: `sqrt(1 + ζ²) − ζ`, so
+/// `ω·dt ≤ 2(sqrt(1 + ζ²) − ζ)`; exactly 1 at ζ = 0.
+pub fn leapfrog_scale(zeta: Real) -> Real {
+    if zeta == 0.0 {
+        return 1.0;
+    }
+    (1.0 + zeta * zeta).sqrt() - zeta
 }
 
 /// How the time step is chosen.

@@ -8,20 +8,38 @@
 //! grain at the next step, long before the next refresh. Per disk (`disk`
 //! mode, the paper's over-conservative bound): the paper's scaled disk mass
 //! against the disk's own contact stiffness, again at least one `k_n`.
-//! A viscous dashpot shortens either by
-//! [`crate::params::NormalDamping::step_scale`]: the leapfrog's stable step
-//! of a damped oscillator, `2(sqrt(1 + β²) − β)/ω` against `2/ω`.
+//! A viscous dashpot shortens either: the leapfrog's stable step of a
+//! damped oscillator is `2(sqrt(1 + ζ²) − ζ)/ω` against `2/ω`, ζ the
+//! mode's damping ratio. Each mode's ζ is measured on the grain's own
+//! dashpots, `C_t = Σ c` against `K_t` and `C_r = Σ c·(r_c × n)²` against
+//! `K_r` (`ζ = C/(2·sqrt(M·K))`, M the mass or the moment of inertia),
+//! and never taken below the single contact's β
+//! ([`crate::params::NormalDamping::step_scale`]): a clump whose contacts
+//! sit far out from its centre has a rotational ζ well above β. Local
+//! damping acts on a force the dashpot is part of, `α·|F|` against the
+//! motion, so on a dashpot-dominated mode it adds `α` of the dashpot:
+//! ζ is taken `(1 + α)` times over (docs/physics.md §1). Without a
+//! dashpot every scale is exactly 1.
 
 use crate::contact::Contacts;
 use crate::math::{cross, Real};
 use crate::model::{Disks, Grains, WallSide, Walls};
-use crate::params::{DtMode, Params};
+use crate::params::{leapfrog_scale, DtMode, NormalDamping, Params};
 
-/// Scratch stiffness sums, reused at each refresh.
+/// Scratch stiffness and dashpot sums, reused at each refresh.
 #[derive(Debug, Clone, Default)]
 pub struct TimeStepper {
     kt: Vec<Real>,
     kr: Vec<Real>,
+    ct: Vec<Real>,
+    cr: Vec<Real>,
+}
+
+/// The stable step's scale of a mode of inertia `m`, stiffness `k` and
+/// dashpot `c` (amplified by local damping `alpha`), never below that of
+/// the single contact's damping ratio `floor`.
+fn damped_scale(m: Real, k: Real, c: Real, alpha: Real, floor: Real) -> Real {
+    leapfrog_scale(((1.0 + alpha) * c / (2.0 * (m * k).sqrt())).max(floor))
 }
 
 impl TimeStepper {
@@ -37,11 +55,19 @@ impl TimeStepper {
         params: &Params,
     ) -> (Real, u32) {
         let per_disk = mode == DtMode::Disk;
+        let alpha = params.local_damping;
         let n = if per_disk { disks.len() } else { grains.len() };
         self.kt.clear();
         self.kt.resize(n, 0.0);
         self.kr.clear();
         self.kr.resize(n, 0.0);
+        let damped = params.damping != NormalDamping::None;
+        if damped {
+            self.ct.clear();
+            self.ct.resize(n, 0.0);
+            self.cr.clear();
+            self.cr.resize(n, 0.0);
+        }
         let kpair = params.kn + params.ks;
         let slot = |d: usize| if per_disk { d } else { disks.grain[d] as usize };
         for (p, f) in contacts.pairs.iter().zip(&contacts.forces) {
@@ -54,9 +80,16 @@ impl TimeStepper {
             for d in [p.i as usize, p.j as usize] {
                 let s = slot(d);
                 self.kt[s] += kpair;
+                if damped {
+                    self.ct[s] += p.damp;
+                }
                 if !per_disk {
                     let rc = c - grains.state[s].pos;
-                    self.kr[s] += params.ks * rc.norm_squared() + params.kn * cross(rc, n_).powi(2);
+                    let arm2 = cross(rc, n_).powi(2);
+                    self.kr[s] += params.ks * rc.norm_squared() + params.kn * arm2;
+                    if damped {
+                        self.cr[s] += p.damp * arm2;
+                    }
                 }
             }
         }
@@ -68,11 +101,18 @@ impl TimeStepper {
                 let d = w.disk as usize;
                 let s = slot(d);
                 self.kt[s] += params.k_wall;
+                if damped {
+                    self.ct[s] += w.damp;
+                }
                 if !per_disk {
                     let n_in = WallSide::from_index(w.wall as usize).inward();
                     let c = disks.kin[d].p - disks.kin[d].r * n_in;
                     let rc = c - grains.state[s].pos;
-                    self.kr[s] += params.k_wall * cross(rc, n_in).powi(2);
+                    let arm2 = cross(rc, n_in).powi(2);
+                    self.kr[s] += params.k_wall * arm2;
+                    if damped {
+                        self.cr[s] += w.damp * arm2;
+                    }
                 }
             }
         }
@@ -88,7 +128,11 @@ impl TimeStepper {
                     params.kn
                 };
                 let m = disks.paper_mass[d];
-                let tc = (m / k).sqrt() * params.damping.step_scale(m, params.kn);
+                let mut tc = (m / k).sqrt();
+                if damped {
+                    let floor = params.damping.fraction(m, params.kn);
+                    tc *= damped_scale(m, k, self.ct[d], alpha, floor);
+                }
                 if tc < best.0 {
                     best = (tc, disks.grain[d]);
                 }
@@ -108,11 +152,21 @@ impl TimeStepper {
                     .fold(0.0, Real::max);
                 (params.kn, params.kn * reach * reach)
             };
-            let mut tc = (grains.mass[g] / kt).sqrt();
-            if kr > 0.0 {
-                tc = tc.min((grains.inertia[g] / kr).sqrt());
+            let (m, i) = (grains.mass[g], grains.inertia[g]);
+            let mut tc = (m / kt).sqrt();
+            let mut tr = if kr > 0.0 {
+                (i / kr).sqrt()
+            } else {
+                Real::INFINITY
+            };
+            if damped {
+                let floor = params.damping.fraction(m, params.kn);
+                tc *= damped_scale(m, kt, self.ct[g], alpha, floor);
+                if kr > 0.0 {
+                    tr *= damped_scale(i, kr, self.cr[g], alpha, floor);
+                }
             }
-            tc *= params.damping.step_scale(grains.mass[g], params.kn);
+            let tc = tc.min(tr);
             if tc < best.0 {
                 best = (tc, g as u32);
             }
