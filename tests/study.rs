@@ -447,4 +447,16 @@ minus = ["glass_beads"]
         24.0,
         "runs: 2 materials x 4 cells x 3 seeds: {csv}"
     );
+    // Every cell's contrast (0.02 or 0.04) passes with three seeds; with
+    // one seed a material has no spread, and nothing passes.
+    let passes = |rows: &[table::Row]| -> Vec<String> {
+        table::contrasts_csv(&s, rows)
+            .lines()
+            .skip(1)
+            .map(|l| l.rsplit(',').next().unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(passes(&rows), vec!["true"; 4]);
+    let one: Vec<table::Row> = rows.iter().filter(|r| r.plan.seed == 1).cloned().collect();
+    assert_eq!(passes(&one), vec!["false"; 4]);
 }

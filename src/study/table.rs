@@ -366,7 +366,8 @@ fn levels(study: &Study, cell: usize) -> String {
 
 /// `contrasts.csv`: per test, cell and response, the `[contrast]` with its
 /// interval, and whether it reaches the threshold with an interval
-/// excluding zero. Empty (a header) without a `[contrast]`.
+/// excluding zero (never on one run of some material, whose interval is
+/// the estimate). Empty (a header) without a `[contrast]`.
 pub fn contrasts_csv(study: &Study, rows: &[Row]) -> String {
     let mut s = String::from("test,cell,levels,response,plus,minus,estimate,lo95,hi95,passes\n");
     let Some(c) = &study.spec.contrast else {
@@ -398,14 +399,20 @@ pub fn contrasts_csv(study: &Study, rows: &[Row]) -> String {
                     c.plus.join(" "),
                     c.minus.join(" ")
                 );
-                s += &match contrast(&group(&c.plus), &group(&c.minus), BOOTSTRAP_SEED) {
+                let (plus, minus) = (group(&c.plus), group(&c.minus));
+                // One run a material has no spread to resample: its
+                // interval is the estimate itself and proves nothing.
+                let replicated = plus.iter().chain(&minus).all(|v| v.len() > 1);
+                s += &match contrast(&plus, &minus, BOOTSTRAP_SEED) {
                     None => format!("{head},,,,no runs in some group\n"),
                     Some(e) => format!(
                         "{head},{},{},{},{}\n",
                         e.estimate,
                         e.interval.0,
                         e.interval.1,
-                        e.estimate >= c.threshold && (e.interval.0 > 0.0 || e.interval.1 < 0.0)
+                        replicated
+                            && e.estimate >= c.threshold
+                            && (e.interval.0 > 0.0 || e.interval.1 < 0.0)
                     ),
                 };
             }
