@@ -6,6 +6,8 @@ benches/screen_pick.py, from the screen's design.txt (the levels, as TOML):
 - presets/studies/strength_CELL_pluviation.toml: the cell's five settings
   fixed ([set]) on the pluviation base, the paper's six materials, 5
   seeds, undrained compression to 15 %;
+- presets/studies/size_CELL.toml: the cell's settings at 5 and 10 mm on
+  Glass Beads and Ottawa Angular, one seed;
 - presets/studies/strength_CELL_compaction.toml: the cell's grain and
   collision settings (fit, outlines, dashpot; the release and the
   deposition friction belong to the fall) on the compaction base with the
@@ -91,6 +93,32 @@ threshold = 0.02
 
 for prep in ("pluviation", "compaction"):
     write(f"presets/studies/strength_{cell}_{prep}.toml", study(prep, False))
+
+# The sample-size check: the cell at 5 and 10 mm, the two ends of the
+# shape range, one seed (the cost rule of stage 2).
+write(f"presets/studies/size_{cell}.toml", f"""# Stage 2 of issue 31, the sample-size check (docs/validation/paper.md):
+# the packing screen's cell {cell} ({signs}) at 5 mm and 10 mm, Glass Beads
+# and Ottawa Angular, one seed (the stage's cost rule); written by
+# benches/stage_files.py.
+#   grainlab study presets/studies/size_{cell}.toml --out runs/size_{cell} --jobs 2
+name = "sample size, screen cell {cell}"
+base = "ottawa_rounded_pluviation"
+materials = ["glass_beads", "ottawa_angular"]
+seeds = [1]
+responses = ["e", "e_interior", "e_outline", "e_interior_outline"]
+
+[contrast]
+plus = ["ottawa_angular"]
+minus = ["glass_beads"]
+threshold = 0.02
+
+[set]
+""" + "\n".join(f'"{f}" = {v}' for f, v in settings("pluviation")) + """
+
+[[factor]]
+field = "sample"
+levels = [{ width = 5e-3, height = 5e-3 }, { width = 1e-2, height = 1e-2 }]
+""")
 
 if not winner:
     sys.exit(0)
