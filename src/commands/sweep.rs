@@ -101,8 +101,8 @@ pub fn sweep(a: crate::cli::SweepArgs) -> Result<(), Fail> {
             std::process::exit(130);
         }
     });
-    let (ran, skipped, ended) = sweep::run(
-        &spec,
+    let (ran, skipped, ended) = sweep::run_jobs(
+        spec.jobs(),
         &out,
         &lib,
         (shard.k, shard.n),

@@ -12,7 +12,7 @@ mod run;
 pub use results::{
     collect, crr_csv, read_runs, summary_csv, write_results, Outcome, Results, UndrainedOutcome,
 };
-pub use run::{by_sample, outcome, pending, pending_jobs, run, run_jobs, run_sample, Done, Ended};
+pub use run::{by_sample, outcome, pending, pending_jobs, run_jobs, run_sample, Done, Ended};
 
 use crate::error::InputError;
 use crate::io::preset::{OutputSpec, PreparationSpec, Preset, SampleSpec};

@@ -206,7 +206,7 @@ fn todo<'a>(mine: &'a [Vec<Job>], out: &Path) -> Vec<Vec<&'a Job>> {
         .collect()
 }
 
-/// The shard's samples of `jobs` (`shard` as in [`run`]).
+/// The shard's samples of `jobs` (`shard` as in [`run_jobs`]).
 fn mine(jobs: Vec<Job>, shard: (usize, usize)) -> Vec<Vec<Job>> {
     by_sample(jobs)
         .into_iter()
@@ -216,7 +216,7 @@ fn mine(jobs: Vec<Job>, shard: (usize, usize)) -> Vec<Vec<Job>> {
         .collect()
 }
 
-/// How many of the shard's jobs [`run`] would run now.
+/// How many of the shard's jobs [`run_jobs`] would run now.
 pub fn pending(spec: &SweepSpec, out: &Path, shard: (usize, usize)) -> usize {
     pending_jobs(spec.jobs(), out, shard)
 }
@@ -226,25 +226,11 @@ pub fn pending_jobs(jobs: Vec<Job>, out: &Path, shard: (usize, usize)) -> usize 
     todo(&mine(jobs, shard), out).iter().map(Vec::len).sum()
 }
 
-/// Runs the sweep's jobs into `out`, one prepared sample (all its CSRs) at
-/// a time on each of `jobs` threads. `shard` = (k, n) takes the samples
-/// with index ≡ k−1 mod n, so no sample is prepared in two shards. Returns
-/// (run, skipped, how the unfinished ended) in jobs; `done` hears of every
-/// job as it ends.
-pub fn run(
-    spec: &SweepSpec,
-    out: &Path,
-    library: &Path,
-    shard: (usize, usize),
-    jobs: usize,
-    done: &Done<'_>,
-    stop: &AtomicBool,
-) -> (usize, usize, Ended) {
-    run_jobs(spec.jobs(), out, library, shard, jobs, done, stop)
-}
-
-/// [`run`] for any list of jobs (a sweep's, or a study's): grouped by
-/// sample, sharded, the finished ones skipped, `threads` samples at a time.
+/// Runs jobs (a sweep's, or a study's) into `out`, one prepared sample (all
+/// its tests) at a time on each of `threads` threads, the finished ones
+/// skipped. `shard` = (k, n) takes the samples with index ≡ k−1 mod n, so
+/// no sample is prepared in two shards. Returns (run, skipped, how the
+/// unfinished ended) in jobs; `done` hears of every job as it ends.
 pub fn run_jobs(
     all: Vec<Job>,
     out: &Path,
