@@ -25,7 +25,8 @@ factors = head[head.index("test") + 1:head.index("status")]
 letters = "ABCDEFGHIJ"
 # design.txt: "  A = field: level | level" and "  c00: 0 1 0 ..." (level indices).
 design = open(f"{out}/design.txt").read().splitlines()
-levels = [l.split(": ", 1)[1].split(" | ") for l in design if l.startswith("  ") and " = " in l.split(":")[0]]
+# Factor lines are a letter, " = ", the field ([set] lines name a field).
+levels = [l.split(": ", 1)[1].split(" | ") for l in design if l.startswith("  ") and l.strip()[1:4] == " = "]
 codes = {l.split(":")[0].strip(): l.split(":")[1].split() for l in design if l.strip()[:1] == "c" and l.startswith("  c")}
 seeds = sorted({int(r["seed"]) for r in runs if r["status"] == "finished"})
 done = [r for r in runs if r["status"] == "finished"]
