@@ -23,11 +23,14 @@ runs, contrasts, ceffects, cells, effects = (read(f) for f in (
 head = list(runs[0].keys())
 factors = head[head.index("test") + 1:head.index("status")]
 letters = "ABCDEFGHIJ"
-# design.txt: "  A = field: level | level" and "  c00: 0 1 0 ..." (level indices).
-design = open(f"{out}/design.txt").read().splitlines()
-# Factor lines are a letter, " = ", the field ([set] lines name a field).
-levels = [l.split(": ", 1)[1].split(" | ") for l in design if l.startswith("  ") and l.strip()[1:4] == " = "]
-codes = {l.split(":")[0].strip(): l.split(":")[1].split() for l in design if l.strip()[:1] == "c" and l.startswith("  c")}
+# design.csv: one row per cell and factor, its level's index and TOML text.
+design = read("design.csv")
+levels = [[None, None] for _ in factors]
+codes = {}
+for d in design:
+    f = letters.index(d["factor"])
+    levels[f][int(d["index"])] = d["level"]
+    codes.setdefault(d["cell"], []).append(d["index"])
 seeds = sorted({int(r["seed"]) for r in runs if r["status"] == "finished"})
 done = [r for r in runs if r["status"] == "finished"]
 failed = [r for r in runs if r["status"] not in ("finished", "missing")]

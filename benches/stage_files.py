@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the study files of stages 2 and 3 of the paper screen
 (docs/validation/paper.md) for cells of the packing screen picked by
-benches/screen_pick.py, from the screen's design.txt (the levels, as TOML):
+benches/screen_pick.py, from the screen's design.csv (the levels, as TOML):
 
 - presets/studies/strength_CELL_pluviation.toml: the cell's five settings
   fixed ([set]) on the pluviation base, the paper's six materials, 5
@@ -28,16 +28,16 @@ import os, sys
 screen, cell = sys.argv[1], sys.argv[2]
 winner = "--winner" in sys.argv[3:]
 root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-design = open(f"{screen}/design.txt").read().splitlines()
-factors = []  # (field, [level TOML])
-for l in design:
-    if l.startswith("  ") and " = " in l.split(":")[0] and l.strip()[1:4] == " = ":
-        name, rest = l.strip().split(" = ", 1)
-        field, levels = rest.split(": ", 1)
-        factors.append((field, levels.split(" | ")))
-codes = {l.split(":")[0].strip(): l.split(":")[1].split() for l in design if l.startswith("  c")}
+import csv
+factors, codes = [], {}  # factors: (field, [level TOML]); codes: cell -> level indices
+for d in csv.DictReader(open(f"{screen}/design.csv")):
+    f = "ABCDEFGHIJ".index(d["factor"])
+    if f == len(factors):
+        factors.append((d["field"], [None, None]))
+    factors[f][1][int(d["index"])] = d["level"]
+    codes.setdefault(d["cell"], []).append(d["index"])
 if cell not in codes:
-    sys.exit(f"stage_files.py: {cell} is not a cell of {screen}/design.txt")
+    sys.exit(f"stage_files.py: {cell} is not a cell of {screen}/design.csv")
 chosen = [(f, lv[int(i)]) for (f, lv), i in zip(factors, codes[cell])]
 letters = "ABCDEFGHIJ"
 signs = " ".join(letters[k] + ("+" if i == "1" else "−") for k, i in enumerate(codes[cell]))

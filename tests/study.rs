@@ -168,7 +168,13 @@ fn a_two_by_two_study_is_its_four_runs_and_resumes_and_shards() {
         ]);
     }
     ok(&["study", "merge", s1.to_str().unwrap(), s2.to_str().unwrap()]);
-    for f in ["runs.csv", "cells.csv", "effects.csv", "design.txt"] {
+    for f in [
+        "runs.csv",
+        "cells.csv",
+        "effects.csv",
+        "design.txt",
+        "design.csv",
+    ] {
         let a = std::fs::read_to_string(out.join(f)).unwrap();
         let b = std::fs::read_to_string(s1.join(f)).unwrap();
         assert!(a == b, "{f}: merged shards differ from the whole study");
@@ -203,6 +209,20 @@ levels = [40e3, 60e3]
     let x = |l: usize| if l == 1 { 1 } else { -1 };
     for c in &s.cells {
         assert_eq!(x(c[3]), x(c[0]) * x(c[1]) * x(c[2]));
+    }
+    // design.csv: a row per cell and factor, the level as TOML.
+    let csv = table::design_csv(&s);
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows[0], "cell,factor,field,index,level");
+    assert_eq!(rows.len(), 1 + 8 * 4, "{csv}");
+    for (c, cell) in s.cells.iter().enumerate() {
+        let d = &rows[1 + 4 * c + 3];
+        let level = ["40000.0", "60000.0"][cell[3]];
+        assert_eq!(
+            *d,
+            format!("c{c:02},D,consolidation.p0,{},{level}", cell[3]),
+            "{csv}"
+        );
     }
     assert_eq!(s.plan().len(), 8);
     let three = text.replace("levels = [40e3, 60e3]", "levels = [40e3, 50e3, 60e3]");

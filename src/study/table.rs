@@ -421,6 +421,25 @@ pub fn contrasts_csv(study: &Study, rows: &[Row]) -> String {
     s
 }
 
+/// `design.csv`: one row per cell and factor — the cell, the factor's
+/// letter and field, the level's index (0 is −, 1 is +) and the level as
+/// TOML — what scripts read to rebuild a cell's preset fields.
+pub fn design_csv(study: &Study) -> String {
+    let mut s = String::from("cell,factor,field,index,level\n");
+    for (c, cell) in study.cells.iter().enumerate() {
+        for (f, &i) in cell.iter().enumerate() {
+            let factor = &study.spec.factors[f];
+            s += &format!(
+                "c{c:02},{},{},{i},{}\n",
+                design::letter(f),
+                quote(&factor.field),
+                quote(&factor.levels[i].to_string())
+            );
+        }
+    }
+    s
+}
+
 /// `design.txt`.
 pub fn design_txt(study: &Study) -> String {
     let spec = &study.spec;
@@ -489,13 +508,14 @@ pub fn test_results(study: &Study, rows: &[Row]) -> crate::sweep::Results {
 }
 
 /// Writes `runs.csv`, `cells.csv`, `contrasts.csv`, `effects.csv`,
-/// `contrast_effects.csv`, `design.txt` and `study.toml` (the study file, for `study merge`) into
+/// `contrast_effects.csv`, `design.txt`, `design.csv` and `study.toml` (the study file, for `study merge`) into
 /// `into`; and for a study with cyclic or undrained tests the sweep's
 /// tables (`csr_n.csv`, `csr_n_summary.csv`, `crr.csv`, `undrained.csv`
 /// and the CSR–N figures), each cell a preparation of its own.
 pub fn write(study: &Study, rows: &[Row], into: &Path) -> std::io::Result<()> {
     write_atomic(&into.join("study.toml"), &study.text)?;
     write_atomic(&into.join("design.txt"), &design_txt(study))?;
+    write_atomic(&into.join("design.csv"), &design_csv(study))?;
     write_atomic(&into.join("runs.csv"), &runs_csv(study, rows))?;
     write_atomic(&into.join("cells.csv"), &cells_csv(study, rows))?;
     write_atomic(&into.join("contrasts.csv"), &contrasts_csv(study, rows))?;
