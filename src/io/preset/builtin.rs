@@ -90,6 +90,62 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "ottawa_angular_compaction",
         include_str!("../../../presets/ottawa_angular_compaction.toml"),
     ),
+    (
+        "paper_glass_beads_pluviation",
+        include_str!("../../../presets/paper_glass_beads_pluviation.toml"),
+    ),
+    (
+        "paper_glass_beads_compaction",
+        include_str!("../../../presets/paper_glass_beads_compaction.toml"),
+    ),
+    (
+        "paper_ottawa_rounded_pluviation",
+        include_str!("../../../presets/paper_ottawa_rounded_pluviation.toml"),
+    ),
+    (
+        "paper_ottawa_rounded_compaction",
+        include_str!("../../../presets/paper_ottawa_rounded_compaction.toml"),
+    ),
+    (
+        "paper_michigan_dune_pluviation",
+        include_str!("../../../presets/paper_michigan_dune_pluviation.toml"),
+    ),
+    (
+        "paper_michigan_dune_compaction",
+        include_str!("../../../presets/paper_michigan_dune_compaction.toml"),
+    ),
+    (
+        "paper_syncrude_tailings_pluviation",
+        include_str!("../../../presets/paper_syncrude_tailings_pluviation.toml"),
+    ),
+    (
+        "paper_syncrude_tailings_compaction",
+        include_str!("../../../presets/paper_syncrude_tailings_compaction.toml"),
+    ),
+    (
+        "paper_daytona_beach_pluviation",
+        include_str!("../../../presets/paper_daytona_beach_pluviation.toml"),
+    ),
+    (
+        "paper_daytona_beach_compaction",
+        include_str!("../../../presets/paper_daytona_beach_compaction.toml"),
+    ),
+    (
+        "paper_ottawa_angular_pluviation",
+        include_str!("../../../presets/paper_ottawa_angular_pluviation.toml"),
+    ),
+    (
+        "paper_ottawa_angular_compaction",
+        include_str!("../../../presets/paper_ottawa_angular_compaction.toml"),
+    ),
+    (
+        "paper_ottawa_rounded_cyclic",
+        include_str!("../../../presets/paper_ottawa_rounded_cyclic.toml"),
+    ),
+    (
+        "paper_daytona_beach_cyclic",
+        include_str!("../../../presets/paper_daytona_beach_cyclic.toml"),
+    ),
 ];
 
 /// The console's preset when none is named.
