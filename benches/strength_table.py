@@ -17,6 +17,10 @@ import csv, json, os, re, statistics, sys
 out = sys.argv[1]
 homes = sys.argv[2:] or [out]
 runs = list(csv.DictReader(open(f"{out}/runs.csv")))
+# Stage 3 runs its cyclic tests into the same directory: the tables here
+# are those of the undrained tests (one per sample) when there are any.
+if any(r["test"].startswith("undrained") for r in runs):
+    runs = [r for r in runs if r["test"].startswith("undrained")]
 ORDER = ["glass_beads", "ottawa_rounded", "michigan_dune",
          "syncrude_tailings", "daytona_beach", "ottawa_angular"]
 by = {}
