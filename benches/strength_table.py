@@ -61,8 +61,8 @@ compaction = any(compacted(s) for v in by.values() for s in v)
 head = "| material | runs | e (box) | e (interior) |"
 line = "|---|---|---|---|"
 if compaction:
-    head += " compaction: reached / looser / denser | e at the end of compaction |"
-    line += "---|---|"
+    head += " compaction: reached / looser / denser | e at the end of compaction | e of those denser |"
+    line += "---|---|---|"
 print(head)
 print(line)
 for m in materials:
@@ -71,7 +71,9 @@ for m in materials:
     if compaction:
         c = [compacted(s) for s in v if compacted(s)]
         n = {k: sum(1 for x in c if x[1] == k) for k in ("reached", "looser", "denser")}
-        row += f" {n['reached']} / {n['looser']} / {n['denser']} | {stat([x[0] for x in c])} |"
+        below = [x[0] for x in c if x[1] == "denser"]
+        below = f"{min(below):.3f}–{max(below):.3f}" if below else "—"
+        row += f" {n['reached']} / {n['looser']} / {n['denser']} | {stat([x[0] for x in c])} | {below} |"
     print(row)
 print()
 print("Undrained compression to 15 %, ratios to p0' (mean ± sd (min–max) over the seeds):")
@@ -86,3 +88,27 @@ for m in materials:
     print(f"| {m} | {stat(g('peak', 'q'))} | {stat(g('peak', 'gamma'))} | "
           f"{stat(g('phase_transformation', 'p'))} | {stat(g('phase_transformation', 'gamma'))} | "
           f"{stat(g('end', 'q'))} | {stat(g('end', 'p'))} |")
+
+# How the samples failed: collapse (least p' below 1 % of p0'), recovery
+# (end p' above half of p0'), an early peak (at γ ≤ 1 %); the e of those
+# that recover against their material's range.
+print()
+print("| material | collapse (least p' < 0.01 p0') | recover (end p' > 0.5 p0'), at e | early peak (γ ≤ 1 %), q/p0' |")
+print("|---|---|---|---|")
+tot = [0, 0, 0, 0]
+for m in materials:
+    u = [s for s in by[m] if "undrained" in s]
+    if not u:
+        continue
+    ratio = lambda s, k, f: s["undrained"][k][f] / s["undrained"]["p0"]
+    collapse = sum(1 for s in u if ratio(s, "phase_transformation", "p") < 0.01)
+    rec = [s["e"] for s in u if ratio(s, "end", "p") > 0.5]
+    early = [ratio(s, "peak", "q") for s in u if s["undrained"]["peak"]["gamma"] <= 0.01]
+    tot = [tot[0] + len(u), tot[1] + collapse, tot[2] + len(rec), tot[3] + len(early)]
+    rec_e = ", ".join(f"{e:.3f}" for e in sorted(rec))
+    span = f"{min(s['e'] for s in u):.3f}–{max(s['e'] for s in u):.3f}"
+    early_q = f"{min(early):.3f}–{max(early):.3f}" if early else "—"
+    print(f"| {m} | {collapse} of {len(u)} | {len(rec)} of {len(u)}{f' ({rec_e}; all {span})' if rec else ''} | "
+          f"{len(early)} of {len(u)}{f' ({early_q})' if early else ''} |")
+if tot[0]:
+    print(f"| all | {tot[1]} of {tot[0]} | {tot[2]} of {tot[0]} | {tot[3]} of {tot[0]} |")
