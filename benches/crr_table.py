@@ -2,6 +2,8 @@
 the same samples' undrained compression peak and phase transformation and
 the material's mean angularity factor AF (from `grainlab shapes list
 --json`), and Spearman's rank correlation of CRR with AF per preparation.
+A study's directory works too: its preparations are labelled by cell
+(`pluviation_c00`, ...).
 usage: crr_table.py SWEEP_DIR [GRAINLAB_BINARY]"""
 import csv, json, subprocess, sys
 
@@ -12,6 +14,15 @@ for line in subprocess.run([binary, "shapes", "list", "--json"], capture_output=
     j = json.loads(line)
     af[j["material"]] = j["af_mean"]
 rows = list(csv.DictReader(open(f"{out}/crr.csv")))
+KNOWN = ["pluviation", "compaction", "compaction_cycles"]
+
+
+def in_order(labels):
+    """A sweep's preparations in their usual order, then any others (a study's cells)."""
+    return [p for p in KNOWN if p in labels] + sorted(set(labels) - set(KNOWN))
+
+
+preps = in_order({r["preparation"] for r in rows})
 
 
 def ranks(v):
@@ -45,7 +56,7 @@ def interval(r):
     return r.get("CRR15_interval", "none")
 
 
-for prep in ["pluviation", "compaction", "compaction_cycles"]:
+for prep in preps:
     xs, ys = [], []
     for r in sorted((r for r in rows if r["preparation"] == prep), key=lambda r: af.get(r["material"], 0)):
         a = af.get(r["material"], float("nan"))
@@ -64,7 +75,7 @@ und = list(csv.DictReader(open(f"{out}/undrained.csv"))) if __import__("os").pat
 if und:
     print("| material | preparation | peak q/p0', per seed | PT p'/p0', per seed |")
     print("|---|---|---|---|")
-    for prep in ["pluviation", "compaction", "compaction_cycles"]:
+    for prep in in_order({u["preparation"] for u in und}):
         for m in sorted({u["material"] for u in und}, key=lambda m: af.get(m, 0)):
             r = sorted((u for u in und if u["material"] == m and u["preparation"] == prep and u["direction"] == "compression"), key=lambda u: int(u["seed"]))
             if r:
