@@ -2,8 +2,9 @@
 the same samples' undrained compression peak and phase transformation and
 the material's mean angularity factor AF (from `grainlab shapes list
 --json`), and Spearman's rank correlation of CRR with AF per preparation.
-A study's directory works too: its preparations are labelled by cell
-(`pluviation_c00`, ...).
+A study's directory works too: a one-cell study's preparations carry
+the sweep's labels, a study of several cells adds the cell
+(`pluviation_c03`, ...).
 usage: crr_table.py SWEEP_DIR [GRAINLAB_BINARY]"""
 import csv, json, subprocess, sys
 
