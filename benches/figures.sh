@@ -2,7 +2,9 @@
 # Regenerates every figure the README and docs/ show, as PNG, into figures/:
 #   figures/teaching/   the default preset (teaching_liquefaction, seed 1):
 #                       stress path, R_u and gamma against N, the sample
-#   figures/fig9/       the paper's Fig. 9 pair (benches/fig9.sh, 5 seeds)
+#   figures/fig9/       the paper's Fig. 9 pair (benches/fig9.sh, 5 seeds),
+#                       today's defaults (seed 1's figures) and issue 31's
+#                       winning settings (seed 3's: the seed that builds R_u)
 #   figures/csr_n/      CSR-N per preparation, from finished sweep
 #                       directories (SWEEP_DIR...; default runs/paper5),
 #                       each merged again (no physics rerun)
@@ -23,6 +25,7 @@ mkdir -p "$f/teaching" "$f/csr_n" "$f/accuracy" "$f/shapes"
 for n in stress_path ru_gamma sample; do cp "$tmp/teaching/$n.png" "$f/teaching/"; done
 
 bash "$here/benches/fig9.sh" "$tmp/fig9" "1 2 3 4 5" > "$tmp/fig9.md"
+bash "$here/benches/fig9.sh" "$tmp/fig9_paper" "1 2 3 4 5" paper_ 3 > "$tmp/fig9_paper.md"
 
 for sweep in "${@:-$here/runs/paper5}"; do
   if [ -f "$sweep/csr_n.csv" ]; then
