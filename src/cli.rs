@@ -234,8 +234,10 @@ pub struct StudyArgs {
     pub merge: Option<StudyCommand>,
     /// The study file.
     pub file: Option<PathBuf>,
-    /// Output directory: one directory per run, plus runs.csv, effects.csv
-    /// and design.txt.
+    /// Output directory: one directory per run, plus the study's tables
+    /// (runs.csv, cells.csv, effects.csv, design.txt, design.csv and, as
+    /// the study asks, contrasts, CRR and undrained tables; listed in
+    /// docs/guide/studies.md).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Run only every N-th sample, starting at the K-th: `K/N`.
@@ -252,8 +254,8 @@ pub struct StudyArgs {
 /// Study subcommands.
 #[derive(Debug, Subcommand)]
 pub enum StudyCommand {
-    /// Join shard directories: runs.csv, effects.csv and design.txt go into
-    /// the first (which holds the study file the shard wrote).
+    /// Join shard directories: the study's tables (as `--out` lists them)
+    /// go into the first (which holds the study file the shard wrote).
     Merge {
         /// The shard output directories.
         #[arg(required = true)]
