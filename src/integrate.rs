@@ -104,6 +104,49 @@ pub fn integrate_grains(
     k: StepConsts,
     arm_moment: &mut [[Real; 4]],
 ) -> (u32, Real) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        return unsafe {
+            integrate_avx2(first, states, kin, c, offset, loads, d_base, k, arm_moment)
+        };
+    }
+    integrate_any(first, states, kin, c, offset, loads, d_base, k, arm_moment)
+}
+
+/// [`integrate_grains`] compiled with AVX2: the same operations in the
+/// same order, so the same bits (no fused multiply-adds).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn integrate_avx2(
+    first: usize,
+    states: &mut [GrainState],
+    kin: &mut [DiskKin],
+    c: GrainConsts,
+    offset: &[Vec2],
+    loads: &[DiskLoad],
+    d_base: usize,
+    k: StepConsts,
+    arm_moment: &mut [[Real; 4]],
+) -> (u32, Real) {
+    integrate_any(first, states, kin, c, offset, loads, d_base, k, arm_moment)
+}
+
+/// [`integrate_grains`] for any CPU (inlined into the AVX2 variant).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn integrate_any(
+    first: usize,
+    states: &mut [GrainState],
+    kin: &mut [DiskKin],
+    c: GrainConsts,
+    offset: &[Vec2],
+    loads: &[DiskLoad],
+    d_base: usize,
+    k: StepConsts,
+    arm_moment: &mut [[Real; 4]],
+) -> (u32, Real) {
     match k.affine {
         None => integrate_block::<false>(
             first,
@@ -229,4 +272,136 @@ pub fn place(kd: &mut DiskKin, s: &GrainState, off: Vec2) {
     kd.p = s.pos + arm;
     kd.v = s.vel + spin_velocity(s.omega, arm);
     kd.w = s.omega;
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+
+    /// The integrator compiled with AVX2 (what runs on a CPU that has
+    /// it) and for any CPU give the same bits: states, disks, the
+    /// displacement and the arm moments, on a disk and two clumps, with
+    /// and without local damping and a cell's mean field.
+    #[test]
+    fn the_avx2_build_gives_the_bits_of_the_plain_one() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("no AVX2 on this CPU: one build only, nothing to compare");
+            return;
+        }
+        let disk_start = [0u32, 1, 4, 6];
+        let offset: Vec<Vec2> = [
+            (0.0, 0.0),
+            (0.3, 0.1),
+            (-0.2, 0.25),
+            (-0.1, -0.35),
+            (0.2, 0.0),
+            (-0.2, 0.0),
+        ]
+        .iter()
+        .map(|&(x, y)| Vec2::new(x, y))
+        .collect();
+        let loads: Vec<DiskLoad> = (0..6)
+            .map(|d| DiskLoad {
+                f: Vec2::new(0.3 - 0.1 * d as Real, 0.05 * d as Real - 0.2),
+                t: 0.01 * (d as Real - 2.5),
+            })
+            .collect();
+        let (mass, inv_mass, inv_inertia) =
+            ([1.0, 2.5, 1.7], [1.0, 0.4, 1.0 / 1.7], [3.0, 1.1, 1.9]);
+        let consts = GrainConsts {
+            mass: &mass,
+            inv_mass: &inv_mass,
+            inv_inertia: &inv_inertia,
+            disk_start: &disk_start,
+        };
+        let state = |g: usize| {
+            let theta = 0.3 * g as Real;
+            GrainState {
+                pos: Vec2::new(g as Real, 0.5 * g as Real),
+                vel: Vec2::new(0.1 - 0.2 * g as Real, 0.3),
+                theta,
+                omega: 0.7 - 0.4 * g as Real,
+                cos: theta.cos(),
+                sin: theta.sin(),
+            }
+        };
+        for affine in [None, Some(Mat2::new(0.1, 0.02, -0.03, -0.1))] {
+            for alpha in [0.0, 0.7] {
+                for damp_contacts_only in [false, true] {
+                    let k = StepConsts {
+                        dt: 1e-3,
+                        gravity: Vec2::new(0.0, -9.81),
+                        alpha,
+                        damp_contacts_only,
+                        affine,
+                    };
+                    let run = |avx2: bool| {
+                        let mut states: Vec<GrainState> = (0..3).map(state).collect();
+                        let mut kin = vec![
+                            DiskKin {
+                                p: Vec2::zeros(),
+                                v: Vec2::zeros(),
+                                w: 0.0,
+                                r: 0.1,
+                                p0: Vec2::new(0.01, -0.02),
+                            };
+                            6
+                        ];
+                        let mut arm = [[0.0; 4]; 1];
+                        let (bad, worst) = if avx2 {
+                            // SAFETY: the CPU has AVX2, checked above.
+                            unsafe {
+                                integrate_avx2(
+                                    0,
+                                    &mut states,
+                                    &mut kin,
+                                    consts,
+                                    &offset,
+                                    &loads,
+                                    0,
+                                    k,
+                                    &mut arm,
+                                )
+                            }
+                        } else {
+                            integrate_any(
+                                0,
+                                &mut states,
+                                &mut kin,
+                                consts,
+                                &offset,
+                                &loads,
+                                0,
+                                k,
+                                &mut arm,
+                            )
+                        };
+                        let mut bits = vec![bad as u64, worst.to_bits()];
+                        for s in &states {
+                            bits.extend(
+                                [
+                                    s.pos.x, s.pos.y, s.vel.x, s.vel.y, s.theta, s.omega, s.cos,
+                                    s.sin,
+                                ]
+                                .map(Real::to_bits),
+                            );
+                        }
+                        for d in &kin {
+                            bits.extend(
+                                [d.p.x, d.p.y, d.v.x, d.v.y, d.w, d.p0.x, d.p0.y]
+                                    .map(Real::to_bits),
+                            );
+                        }
+                        bits.extend(arm[0].map(Real::to_bits));
+                        bits
+                    };
+                    assert_eq!(
+                        run(true),
+                        run(false),
+                        "affine {affine:?}, alpha {alpha}, contacts only {damp_contacts_only}"
+                    );
+                }
+            }
+        }
+    }
 }

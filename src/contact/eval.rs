@@ -361,4 +361,34 @@ mod tests {
         assert!(touching >= 12, "the lattice's neighbours touch: {touching}");
         assert_eq!(run(false), (with, touching));
     }
+
+    /// Each disk's load after the contact loop is the sum of its pairs'
+    /// forces in increasing pair order, bit for bit — the order
+    /// [`Contacts::gather`] re-sums in, which the blocks' boundaries and
+    /// the thread count rely on.
+    #[test]
+    fn every_load_is_its_pairs_in_pair_order() {
+        let kin = disks();
+        let law = LawParams {
+            kn: 1e3,
+            ks: 800.0,
+            mu: 0.3,
+            dt: 1e-3,
+            limit: false,
+        };
+        let radius: Vec<Real> = kin.iter().map(|k| k.r).collect();
+        let disk_start: Vec<u32> = (0..=kin.len() as u32).collect();
+        let mut c = Contacts::default();
+        c.merge_pairs(&mut pairs(&kin), kin.len());
+        c.set_walls(&mut Vec::new(), kin.len());
+        c.set_blocks(1, &disk_start);
+        c.evaluate(&kin, &law, None, None);
+        assert!(c.active_pairs() >= 12, "the lattice's neighbours touch");
+        let bits = |l: &DiskLoad| [l.f.x.to_bits(), l.f.y.to_bits(), l.t.to_bits()];
+        let gathered: Vec<_> = (0..kin.len())
+            .map(|d| bits(&c.gather(d, &radius)))
+            .collect();
+        let summed: Vec<_> = c.loads.iter().map(bits).collect();
+        assert_eq!(summed, gathered);
+    }
 }
