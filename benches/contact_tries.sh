@@ -29,19 +29,13 @@ packings=("$@")
 base=$here/target/bench/contact_tries
 rev=$(git -C "$here" rev-parse --short=12 HEAD)
 variants="head contacts_avx2 touching_first first_load_in_registers lanes"
+. "$here/benches/patched_build.sh"
 for v in $variants; do
-  src=$base/$rev/$v
-  [ -x "$src/grainlab" ] && continue
-  rm -rf "$src/tree"; mkdir -p "$src/tree"
-  git -C "$here" archive HEAD | tar -x -C "$src/tree"
-  if [ "$v" != head ]; then
-    # Outside any repository (the tree sits inside this one's target/).
-    (cd "$src/tree" && GIT_DIR=/nonexistent git apply "$here/benches/contact_tries/$v.patch") || {
-        echo "$v.patch no longer applies to HEAD ($rev): remake it" >&2; exit 1; }
+  if [ "$v" = head ]; then
+    patched_build "$base/$rev/$v" "$base/target"
+  else
+    patched_build "$base/$rev/$v" "$base/target" "$here/benches/contact_tries/$v.patch"
   fi
-  echo "building $v" >&2
-  (cd "$src/tree" && CARGO_TARGET_DIR=$base/target cargo build --release --quiet)
-  cp "$base/target/release/grainlab" "$src/grainlab"
 done
 for csv in "${packings[@]}"; do
   for r in $(seq "$rounds"); do

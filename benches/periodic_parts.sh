@@ -29,19 +29,11 @@ declare -A patches=(
   [neither]="no_stress_sums.patch no_affine_motion.patch"
 )
 variants="head no_stress_sums no_affine_motion neither"
+. "$here/benches/patched_build.sh"
 for v in $variants; do
-  src=$base/$rev/$v
-  [ -x "$src/grainlab" ] && continue
-  rm -rf "$src/tree"; mkdir -p "$src/tree"
-  git -C "$here" archive HEAD | tar -x -C "$src/tree"
-  for p in ${patches[$v]}; do
-    # Outside any repository (the tree sits inside this one's target/).
-    (cd "$src/tree" && GIT_DIR=/nonexistent git apply "$here/benches/periodic_parts/$p") || {
-        echo "$p no longer applies to HEAD ($rev): remake it" >&2; exit 1; }
-  done
-  echo "building $v" >&2
-  (cd "$src/tree" && CARGO_TARGET_DIR=$base/target cargo build --release --quiet)
-  cp "$base/target/release/grainlab" "$src/grainlab"
+  files=()
+  for p in ${patches[$v]}; do files+=("$here/benches/periodic_parts/$p"); done
+  patched_build "$base/$rev/$v" "$base/target" "${files[@]}"
 done
 for r in $(seq "$rounds"); do
   for v in $variants; do

@@ -282,6 +282,17 @@ mod tests {
             .collect()
     }
 
+    /// A law with friction and an unclipped dashpot.
+    fn law() -> LawParams {
+        LawParams {
+            kn: 1e3,
+            ks: 800.0,
+            mu: 0.3,
+            dt: 1e-3,
+            limit: false,
+        }
+    }
+
     /// Every pair of the disks closer than 2.5, with some shear history.
     fn pairs(kin: &[DiskKin]) -> Vec<Pair> {
         let mut out = Vec::new();
@@ -307,14 +318,7 @@ mod tests {
     /// in a sheared cell that is deforming.
     #[test]
     fn a_batch_without_images_gives_the_bits_of_the_image_path() {
-        let kin = disks();
-        let law = LawParams {
-            kn: 1e3,
-            ks: 800.0,
-            mu: 0.3,
-            dt: 1e-3,
-            limit: false,
-        };
+        let (kin, law) = (disks(), law());
         let (h, l) = (
             Mat2::new(40.0, 3.0, -2.0, 38.0),
             Mat2::new(-0.3, 0.2, 0.15, 0.25),
@@ -368,14 +372,7 @@ mod tests {
     /// the thread count rely on.
     #[test]
     fn every_load_is_its_pairs_in_pair_order() {
-        let kin = disks();
-        let law = LawParams {
-            kn: 1e3,
-            ks: 800.0,
-            mu: 0.3,
-            dt: 1e-3,
-            limit: false,
-        };
+        let (kin, law) = (disks(), law());
         let radius: Vec<Real> = kin.iter().map(|k| k.r).collect();
         let disk_start: Vec<u32> = (0..=kin.len() as u32).collect();
         let mut c = Contacts::default();
