@@ -263,7 +263,7 @@ impl Gaps {
 mod tests {
     use super::*;
 
-    /// 4 × 4 disks of radius 1 on a jittered lattice of pitch 1.9 (so
+    /// 4 × 4 disks of radii 1–1.04 on a jittered lattice of pitch 1.9 (so
     /// neighbours overlap by different amounts), moving and spinning.
     fn disks() -> Vec<DiskKin> {
         (0..16)
@@ -275,7 +275,7 @@ mod tests {
                     p,
                     v: Vec2::new(0.3 * y - 0.1, -0.2 * x + 0.05 * jitter),
                     w: 0.7 - 0.1 * x * y,
-                    r: 1.0,
+                    r: 1.0 + 0.02 * (k % 3) as Real,
                     p0: p,
                 }
             })
