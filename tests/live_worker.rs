@@ -525,6 +525,10 @@ fn slow_motion_keeps_to_its_pace_and_no_reversal_without_cycling() {
         dt_sim <= slowest * dt_wall + 2.0 * app.status.dt,
         "{dt_sim} s simulated in {dt_wall} s at {slowest}× real time"
     );
+    // Paused first: at full speed this small run could end before the
+    // request arrives, and an ended run refuses it for another reason.
+    h.send(Command::TogglePause);
+    wait(&h, &mut app, "paused", |a| a.status.phase == Phase::Paused);
     h.send(Command::Pace(-100));
     wait(&h, &mut app, "full speed again", |a| {
         a.status.pace.is_none()
