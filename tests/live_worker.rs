@@ -352,13 +352,15 @@ fn consolidation_by_hand_waits_for_each_increment() {
 #[test]
 fn start_cycling_after_a_preset_without_a_cyclic_stage() {
     let dir = tempfile::tempdir().unwrap();
-    let h = live::spawn(config(preset("", false), false, dir.path()));
+    // Paused and stepped by hand: running free, a short cyclic stage could
+    // end before the second request arrives.
+    let h = live::spawn(config(preset("", false), true, dir.path()));
     let mut app = App::new(true, false);
     h.send(Command::StartCycling);
     wait(&h, &mut app, "cycling queued", |a| {
         logged(a, "undrained cycling queued")
     });
-    wait(&h, &mut app, "cycling", |a| a.status.cycling);
+    step_until(&h, &mut app, "cycling", |a| a.status.cycling);
     h.send(Command::StartCycling);
     wait(&h, &mut app, "a refusal", |a| {
         logged(a, "cannot cycle: already cycling")
