@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Changes to the contact loop tried for issue 32 and not kept, each timed
-# against the committed tree. Builds one binary per variant from HEAD, as
-# it is and with one patch of benches/contact_tries/ applied —
+# Changes to the step tried for issue 32, each timed against the committed
+# tree: four to the contact loop, not kept, and the kept one undone.
+# Builds one binary per variant from HEAD, as it is and with one patch of
+# benches/contact_tries/ applied —
 #   contacts_avx2.patch            the contact loop compiled for AVX2
 #                                  (run-time detection), code unchanged;
 #   touching_first.patch           each batch lists its pairs in contact
@@ -14,7 +15,9 @@
 #                                  pair and disk data gathered into
 #                                  arrays, the law over the arrays without
 #                                  a branch (vectorised, AVX2), results
-#                                  scattered back in pair order.
+#                                  scattered back in pair order;
+#   integrator_plain.patch         the one change kept, undone: the
+#                                  integrator without its AVX2 build.
 # Each keeps every result the same, bit for bit (the same operations in
 # the same order). Then ROUNDS rounds, the variants in turn each round, of
 # `grainlab bench --packing P --steps STEPS --json` on each packing, and
@@ -28,7 +31,7 @@ packings=("$@")
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/presets/packings/settled_clump_2000.csv")
 base=$here/target/bench/contact_tries
 rev=$(git -C "$here" rev-parse --short=12 HEAD)
-variants="head contacts_avx2 touching_first first_load_in_registers lanes"
+variants="head contacts_avx2 touching_first first_load_in_registers lanes integrator_plain"
 . "$here/benches/patched_build.sh"
 for v in $variants; do
   if [ "$v" = head ]; then
