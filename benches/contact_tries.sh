@@ -27,6 +27,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 rounds=${1:-7}; steps=${2:-2000}; shift 2 || shift $# || true
+[ "$rounds" -ge 1 ] 2>/dev/null || { echo "contact_tries.sh: ROUNDS must be 1 or more, not '$rounds'" >&2; exit 2; }
 packings=("$@")
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/presets/packings/settled_clump_2000.csv")
 base=$here/target/bench/contact_tries

@@ -281,7 +281,10 @@ mod tests {
     /// The integrator compiled with AVX2 (what runs on a CPU that has
     /// it) and for any CPU give the same bits: states, disks, the
     /// displacement and the arm moments, on a disk and two clumps, with
-    /// and without local damping and a cell's mean field.
+    /// and without local damping and a cell's mean field. On a machine
+    /// with AVX2 this is the only place the plain build runs, so a change
+    /// that made the two differ (an intrinsic, a fused multiply-add in one
+    /// of them) shows here and not only on another CPU.
     #[test]
     fn the_avx2_build_gives_the_bits_of_the_plain_one() {
         if !std::arch::is_x86_feature_detected!("avx2") {
