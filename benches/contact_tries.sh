@@ -31,23 +31,11 @@ rounds=${1:-7}; steps=${2:-2000}; shift 2 || shift $# || true
 packings=("$@")
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/presets/packings/settled_clump_2000.csv")
 base=$here/target/bench/contact_tries
-rev=$(git -C "$here" rev-parse --short=12 HEAD)
 variants="head contacts_avx2 touching_first first_load_in_registers lanes integrator_plain"
 . "$here/benches/patched_build.sh"
-for v in $variants; do
-  if [ "$v" = head ]; then
-    patched_build "$base/$rev/$v" "$base/target"
-  else
-    patched_build "$base/$rev/$v" "$base/target" "$here/benches/contact_tries/$v.patch"
-  fi
-done
+patch_variants "$base" "$here/benches/contact_tries" $variants
 for csv in "${packings[@]}"; do
-  for r in $(seq "$rounds"); do
-    for v in $variants; do
-      printf '%s ' "$v"
-      "$base/$rev/$v/grainlab" bench --packing "$csv" --steps "$steps" --json
-    done
-  done | python3 -c '
+  variant_rounds "$base" "$rounds" "$steps" "$csv" $variants | python3 -c '
 import json, statistics, sys
 name, rows = sys.argv[1], {}
 for line in sys.stdin:

@@ -1,4 +1,4 @@
-# Sourced by benches/periodic_parts.sh and benches/contact_tries.sh:
+# Sourced by the bench scripts that build other trees than the checkout:
 # patched_build DIR TARGET PATCH... builds the committed tree (HEAD) with
 # the given patch files applied (none: HEAD as it is) into DIR/grainlab,
 # sharing the cargo target directory TARGET; a binary already in DIR is
@@ -16,4 +16,53 @@ patched_build() {
   echo "building $(basename "$dir")" >&2
   (cd "$dir/tree" && CARGO_TARGET_DIR=$target cargo build --release --quiet)
   cp "$target/release/grainlab" "$dir/grainlab"
+}
+
+# patch_variants DIR PATCHDIR VARIANT... builds each variant into
+# DIR/<HEAD>/<variant>/grainlab (sharing DIR/target): "head" is HEAD as it
+# is, any other name HEAD with PATCHDIR/<name>.patch applied. Sets $rev.
+patch_variants() {
+  local base=$1 patches=$2 v; shift 2
+  rev=$(git -C "$here" rev-parse --short=12 HEAD)
+  for v in "$@"; do
+    if [ "$v" = head ]; then
+      patched_build "$base/$rev/$v" "$base/target"
+    else
+      patched_build "$base/$rev/$v" "$base/target" "$patches/$v.patch"
+    fi
+  done
+}
+
+# commit_source BASE REV: prints the key of REV (WORKTREE: "worktree")
+# and the directory of its source, BASE/<key>/src, extracted from git once
+# (WORKTREE: the repository itself); "KEY SRC" on one line. An unknown
+# REV is refused (status 2).
+commit_source() {
+  local base=$1 rev=$2 key src
+  if [ "$rev" = WORKTREE ]; then
+    echo "worktree $here"; return
+  fi
+  key=$(git -C "$here" rev-parse --short=12 --verify --quiet "$rev^{commit}") || {
+    echo "no commit '$rev' in $here" >&2; return 2; }
+  src=$base/$key/src
+  if [ ! -d "$src" ]; then
+    mkdir -p "$src.part"
+    git -C "$here" archive "$key" | tar -x -C "$src.part" || return 1
+    mv "$src.part" "$src"
+  fi
+  echo "$key $src"
+}
+
+# variant_rounds DIR ROUNDS STEPS PACKING VARIANT...: ROUNDS rounds of
+# `grainlab bench --packing PACKING --steps STEPS --json`, the variants
+# built by patch_variants DIR in turn each round; prints "VARIANT JSON"
+# lines.
+variant_rounds() {
+  local base=$1 rounds=$2 steps=$3 csv=$4 r v; shift 4
+  for r in $(seq "$rounds"); do
+    for v in "$@"; do
+      printf '%s ' "$v"
+      "$base/$rev/$v/grainlab" bench --packing "$csv" --steps "$steps" --json
+    done
+  done
 }

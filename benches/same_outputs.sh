@@ -17,20 +17,13 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 [ $# -eq 2 ] || { echo "usage: $0 OLD NEW (commits or WORKTREE)" >&2; exit 2; }
 base=$here/target/same_outputs
 mkdir -p "$base"
+. "$here/benches/patched_build.sh"
 
 outputs_of() {  # $1: commit or WORKTREE; prints the directory of its outputs
   local rev=$1 key src
-  if [ "$rev" = WORKTREE ]; then
-    key=worktree; src=$here
-    rm -rf "$base/$key/out"
-  else
-    key=$(git -C "$here" rev-parse --short=12 "$rev")
-    src=$base/$key/src
-    if [ ! -d "$src" ]; then
-      mkdir -p "$src"
-      git -C "$here" archive "$key" | tar -x -C "$src"
-    fi
-  fi
+  key=$(commit_source "$base" "$rev") || exit
+  read -r key src <<<"$key"
+  if [ "$rev" = WORKTREE ]; then rm -rf "$base/$key/out"; fi
   local out=$base/$key/out
   if [ -f "$out/.complete" ]; then echo "$out"; return; fi
   mkdir -p "$out"
