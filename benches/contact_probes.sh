@@ -15,7 +15,10 @@
 #   touching_only.patch   the bench's Verlet skin 1e-7 m instead of 4e-5,
 #                         so nearly every candidate pair is in contact:
 #                         the cost of a pair in contact, and (against the
-#                         committed loop) of one apart.
+#                         committed loop) of one apart;
+#   no_bounds_checks.patch  the disks and loads indexed without bounds
+#                         checks (unsafe, unsound for a bad pair list):
+#                         what the checks' instructions cost.
 # Builds HEAD and HEAD with each patch (benches/patched_build.sh), measures
 # the core's clock from a chain of dependent additions (one cycle each),
 # then ROUNDS rounds of `grainlab bench --packing P --steps STEPS --json`,
@@ -31,7 +34,7 @@ rounds=${1:-5}; steps=${2:-2000}; shift 2 || shift $# || true
 packings=("$@")
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv")
 base=$here/target/bench/contact_probes
-variants="head f32_normals no_force_store law_twice touching_only"
+variants="head f32_normals no_force_store law_twice touching_only no_bounds_checks"
 . "$here/benches/patched_build.sh"
 patch_variants "$base" "$here/benches/contact_probes" $variants
 # The clock: 4·10⁹ dependent one-cycle additions.
