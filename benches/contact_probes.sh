@@ -53,6 +53,7 @@ int main(void) {
     return x == 0;
 }
 EOF
+command -v cc >/dev/null || { echo "contact_probes.sh: needs a C compiler (cc) for the clock probe: apt-get install -y gcc" >&2; exit 2; }
 cc -O1 -o "$base/clock" "$base/clock.c"
 ghz=$("$base/clock")
 echo "core clock: $ghz GHz (dependent additions)"

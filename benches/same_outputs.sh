@@ -21,8 +21,9 @@ mkdir -p "$base"
 
 outputs_of() {  # $1: commit or WORKTREE; prints the directory of its outputs
   local rev=$1 key src
-  key=$(commit_source "$base" "$rev") || exit
-  read -r key src <<<"$key"
+  local line
+  line=$(commit_source "$base" "$rev") || exit
+  read -r key src <<<"$line"
   if [ "$rev" = WORKTREE ]; then rm -rf "$base/$key/out"; fi
   local out=$base/$key/out
   if [ -f "$out/.complete" ]; then echo "$out"; return; fi

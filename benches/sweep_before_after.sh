@@ -33,8 +33,9 @@ base=$here/target/bench/sweep_before_after
 
 binary_of() {  # $1: commit or WORKTREE; prints the path of its grainlab
   local rev=$1 key src
-  key=$(commit_source "$base" "$rev") || exit
-  read -r key src <<<"$key"
+  local line
+  line=$(commit_source "$base" "$rev") || exit
+  read -r key src <<<"$line"
   if [ "$rev" = WORKTREE ] || [ ! -x "$base/$key/grainlab" ]; then
     echo "building $rev" >&2
     (cd "$src" && CARGO_TARGET_DIR=$base/$key/target cargo build --release --quiet) >&2
@@ -78,7 +79,12 @@ print(f"  after / before: {t['after'] / t['before']:.3f}")
 same = True
 for name in ("csr_n.csv", "csr_n_summary.csv", "crr.csv", "undrained.csv"):
     a, b = (os.path.join(run, s, name) for s in ("before", "after"))
-    if not (os.path.exists(a) and os.path.exists(b)):
+    there = (os.path.exists(a), os.path.exists(b))
+    if there == (False, False):
+        continue  # a sweep that writes no such table (no undrained tests)
+    if there != (True, True):
+        same = False
+        print(f"  {name}: only {'before' if there[0] else 'after'} wrote it")
         continue
     eq = open(a, "rb").read() == open(b, "rb").read()
     same &= eq
