@@ -32,24 +32,12 @@ packings=("$@")
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/presets/packings/settled_clump_2000.csv")
 base=$here/target/bench/contact_tries
 variants="head contacts_avx2 touching_first first_load_in_registers lanes integrator_plain"
+# The patches are of the scalar contact loop before the lanes (commit
+# 3befe8f), and are built on it; BASE=<commit> builds them on another.
+BASE=${BASE:-3befe8f}
 . "$here/benches/patched_build.sh"
 patch_variants "$base" "$here/benches/contact_tries" $variants
 for csv in "${packings[@]}"; do
-  variant_rounds "$base" "$rounds" "$steps" "$csv" $variants | python3 -c '
-import json, statistics, sys
-name, rows = sys.argv[1], {}
-for line in sys.stdin:
-    v, j = line.split(" ", 1)
-    j = json.loads(j)
-    p = j["phase_ns_per_particle_step"]
-    rows.setdefault(v, []).append((j["ns_per_particle_step"], p["compute_contacts"], p["integrate"]))
-print(f"{name}: ns per particle-step, median (min) over {len(next(iter(rows.values())))} rounds")
-print("| variant | step | contact loop | integrator | step vs head |")
-print("|---|---|---|---|---|")
-head = statistics.median(x[0] for x in rows["head"])
-for v, xs in rows.items():
-    med = [statistics.median(x[k] for x in xs) for k in range(3)]
-    low = [min(x[k] for x in xs) for k in range(3)]
-    print(f"| {v} | " + " | ".join(f"{m:.2f} ({l:.2f})" for m, l in zip(med, low)) + f" | {med[0] / head:.2f} |")
-' "$(basename "$csv" .csv)"
+  variant_rounds "$base" "$rounds" "$steps" "$csv" $variants |
+    python3 "$here/benches/variant_table.py" "$(basename "$csv" .csv)"
 done

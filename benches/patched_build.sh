@@ -1,17 +1,17 @@
 # Sourced by the bench scripts that build other trees than the checkout:
-# patched_build DIR TARGET PATCH... builds the committed tree (HEAD) with
-# the given patch files applied (none: HEAD as it is) into DIR/grainlab,
-# sharing the cargo target directory TARGET; a binary already in DIR is
-# kept. Expects $here (the repository) to be set.
+# patched_build DIR TARGET PATCH... builds the committed tree ($BASE, HEAD
+# when unset) with the given patch files applied (none: as it is) into
+# DIR/grainlab, sharing the cargo target directory TARGET; a binary
+# already in DIR is kept. Expects $here (the repository) to be set.
 patched_build() {
   local dir=$1 target=$2 p; shift 2
   [ -x "$dir/grainlab" ] && return
   rm -rf "$dir/tree"; mkdir -p "$dir/tree"
-  git -C "$here" archive HEAD | tar -x -C "$dir/tree"
+  git -C "$here" archive "${BASE:-HEAD}" | tar -x -C "$dir/tree"
   for p in "$@"; do
     # Outside any repository (the tree sits inside this one's target/).
     (cd "$dir/tree" && GIT_DIR=/nonexistent git apply "$p") || {
-        echo "$(basename "$p") no longer applies to HEAD ($(git -C "$here" rev-parse --short=12 HEAD)): remake it" >&2; exit 1; }
+        echo "$(basename "$p") no longer applies to ${BASE:-HEAD} ($(git -C "$here" rev-parse --short=12 "${BASE:-HEAD}")): remake it" >&2; exit 1; }
   done
   echo "building $(basename "$dir")" >&2
   (cd "$dir/tree" && CARGO_TARGET_DIR=$target cargo build --release --quiet)
@@ -19,11 +19,13 @@ patched_build() {
 }
 
 # patch_variants DIR PATCHDIR VARIANT... builds each variant into
-# DIR/<HEAD>/<variant>/grainlab (sharing DIR/target): "head" is HEAD as it
-# is, any other name HEAD with PATCHDIR/<name>.patch applied. Sets $rev.
+# DIR/<commit>/<variant>/grainlab (sharing DIR/target): "head" is the
+# commit ($BASE, HEAD when unset) as it is, any other name the commit with
+# PATCHDIR/<name>.patch applied. Sets $rev.
 patch_variants() {
   local base=$1 patches=$2 v; shift 2
-  rev=$(git -C "$here" rev-parse --short=12 HEAD)
+  rev=$(git -C "$here" rev-parse --short=12 --verify --quiet "${BASE:-HEAD}^{commit}") || {
+      echo "no commit '${BASE:-HEAD}' in $here" >&2; exit 2; }
   for v in "$@"; do
     if [ "$v" = head ]; then
       patched_build "$base/$rev/$v" "$base/target"

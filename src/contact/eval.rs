@@ -4,6 +4,8 @@
 
 use super::*;
 
+mod lanes;
+
 /// One block's share of the contact storage: disks `d0..d1` (`loads`
 /// starts at `d0`) and their pairs.
 pub(super) struct Block<'a> {
@@ -76,16 +78,24 @@ pub(super) fn eval_block<const PERIODIC: bool>(
         touching: 0,
     };
     let mut gap = Gaps::default();
+    if !PERIODIC {
+        // Eight pairs at a time in lanes where the CPU has them, the rest
+        // in batches.
+        let done = lanes::eval(pairs, forces, kin, law, &mut sums);
+        for (pairs, forces) in pairs[done..]
+            .chunks_mut(BATCH)
+            .zip(forces[done..].chunks_mut(BATCH))
+        {
+            gap.fill(pairs, kin);
+            eval_batch::<false, false>(pairs, forces, &gap, kin, law, &frame.l, &mut sums);
+        }
+        return sums.deep;
+    }
     for (c, (pairs, forces)) in pairs
         .chunks_mut(BATCH)
         .zip(forces.chunks_mut(BATCH))
         .enumerate()
     {
-        if !PERIODIC {
-            gap.fill(pairs, kin);
-            eval_batch::<false, false>(pairs, forces, &gap, kin, law, &frame.l, &mut sums);
-            continue;
-        }
         let images = &images[c * BATCH..c * BATCH + pairs.len()];
         if images.iter().all(|n| *n == [0, 0]) {
             gap.fill(pairs, kin);

@@ -15,6 +15,7 @@ use law::LawParams;
 
 /// A candidate pair of disks `i < j` of different grains, with its history.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[repr(C)]
 pub struct Pair {
     /// First disk.
     pub i: u32,
@@ -41,6 +42,7 @@ impl Pair {
 
 /// Result of one pair in one step.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[repr(C)]
 pub struct PairForce {
     /// Force on disk `i` (N); disk `j` gets the opposite.
     pub f: Vec2,

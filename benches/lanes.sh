@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The contact loop in AVX-512 lanes (src/contact/eval/lanes.rs) against
+# the scalar loop it replaced, in one run: builds HEAD as it is and with
+# benches/lanes/scalar.patch (the lanes never chosen: every pair goes
+# through the scalar batches, as before them), then ROUNDS rounds, the two
+# in turn each round, of `grainlab bench --packing P --steps STEPS --json`
+# on each packing. Prints each variant's medians and minima (ns per
+# particle-step: whole step, contact loop, integrator). Both give the same
+# bits (benches/same_outputs.sh; the lanes' unit test).
+# usage: benches/lanes.sh [ROUNDS] [STEPS] [PACKING.csv ...]
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+rounds=${1:-5}; steps=${2:-2000}; shift 2 || shift $# || true
+[ "$rounds" -ge 1 ] 2>/dev/null || { echo "lanes.sh: ROUNDS must be 1 or more, not '$rounds'" >&2; exit 2; }
+packings=("$@")
+[ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/benches/packings/settled_100000.csv" "$here/presets/packings/settled_clump_2000.csv")
+grep -q avx512f /proc/cpuinfo || echo "lanes.sh: this CPU has no AVX-512F; both variants run the scalar loop" >&2
+base=$here/target/bench/lanes
+variants="head scalar"
+. "$here/benches/patched_build.sh"
+patch_variants "$base" "$here/benches/lanes" $variants
+for csv in "${packings[@]}"; do
+  variant_rounds "$base" "$rounds" "$steps" "$csv" $variants |
+    python3 "$here/benches/variant_table.py" "$(basename "$csv" .csv)"
+done

@@ -1,0 +1,488 @@
+//! The contact loop of a block without a cell in AVX-512 lanes: eight
+//! pairs at a time, their records and their disks' lines loaded whole and
+//! transposed in registers, the gap, normal and law evaluated lane by lane
+//! with the same operations in the same order as the scalar loop, so the
+//! same bits; the loads are then added pair by pair in pair order, as
+//! there. Used where the CPU has AVX-512F (detected at run time).
+
+use super::*;
+
+/// Evaluates the pairs eight at a time into `s` where the CPU has
+/// AVX-512F; returns how many it did (a multiple of eight: the rest, and
+/// all of them elsewhere, are the batches').
+#[inline]
+pub(super) fn eval(
+    pairs: &mut [Pair],
+    forces: &mut [PairForce],
+    kin: &[DiskKin],
+    law: &LawParams,
+    s: &mut Sums,
+) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    if x86::available() {
+        // SAFETY: the CPU has AVX-512F.
+        return unsafe { x86::eval(pairs, forces, kin, law, s) };
+    }
+    0
+}
+
+/// The lanes on x86-64: AVX-512F intrinsics.
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use super::*;
+    use std::arch::x86_64::*;
+
+    /// Whether this CPU runs the lanes.
+    pub(super) fn available() -> bool {
+        static HAS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *HAS.get_or_init(|| is_x86_feature_detected!("avx512f"))
+    }
+
+    /// Pairs a group of lanes holds.
+    const LANES: usize = 8;
+
+    /// [`super::eval`] on a CPU with AVX-512F.
+    ///
+    /// # Safety
+    /// The CPU must have AVX-512F.
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn eval(
+        pairs: &mut [Pair],
+        forces: &mut [PairForce],
+        kin: &[DiskKin],
+        law: &LawParams,
+        s: &mut Sums,
+    ) -> usize {
+        let groups = pairs.len() / LANES;
+        let c = Consts::new(law);
+        for g in 0..groups {
+            let k0 = g * LANES;
+            let group = &mut pairs[k0..k0 + LANES];
+            let mut ij = [(0usize, 0usize); LANES];
+            for (l, p) in group.iter().enumerate() {
+                assert!((p.i as usize) < kin.len() && (p.j as usize) < kin.len());
+                ij[l] = (p.i as usize, p.j as usize);
+            }
+            // SAFETY: eight 32-byte records, read as 32 f64 (repr(C)); the
+            // disks are in `kin` (checked above), 64-byte aligned lines.
+            let (rec, a, b) = unsafe {
+                (
+                    records(group.as_ptr() as *const f64),
+                    columns(kin.as_ptr(), ij.map(|x| x.0)),
+                    columns(kin.as_ptr(), ij.map(|x| x.1)),
+                )
+            };
+            let out = law_lanes(&rec, &a, &b, &c);
+            let forces = &mut forces[k0..k0 + LANES];
+            // SAFETY: the same eight records, and eight 24-byte forces as 24 f64
+            // (repr(C)).
+            unsafe {
+                store_histories(group.as_mut_ptr() as *mut f64, &rec, out.hist);
+                store_forces(forces.as_mut_ptr() as *mut f64, &out);
+            }
+            let (mut fx, mut fy, mut ti, mut tj) =
+                ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            _mm512_storeu_pd(fx.as_mut_ptr(), out.fx);
+            _mm512_storeu_pd(fy.as_mut_ptr(), out.fy);
+            _mm512_storeu_pd(ti.as_mut_ptr(), out.ti);
+            _mm512_storeu_pd(tj.as_mut_ptr(), out.tj);
+            s.deep |= out.deep != 0;
+            let mut touching = out.touching;
+            while touching != 0 {
+                let l = touching.trailing_zeros() as usize;
+                touching &= touching - 1;
+                let (i, j) = ij[l];
+                let f = Vec2::new(fx[l], fy[l]);
+                let li = &mut s.loads[i - s.d0];
+                li.f += f;
+                li.t += ti[l];
+                if j < s.d1 {
+                    let lj = &mut s.loads[j - s.d0];
+                    lj.f -= f;
+                    lj.t += tj[l];
+                } else {
+                    s.boundary.push(j as u32);
+                }
+            }
+        }
+        groups * LANES
+    }
+
+    /// The law's constants, broadcast.
+    struct Consts {
+        kn: __m512d,
+        mu: __m512d,
+        ks_dt: __m512d,
+        limit: bool,
+    }
+
+    impl Consts {
+        #[target_feature(enable = "avx512f")]
+        fn new(law: &LawParams) -> Consts {
+            Consts {
+                kn: _mm512_set1_pd(law.kn),
+                mu: _mm512_set1_pd(law.mu),
+                // `ks * dt * vt` is `(ks * dt) * vt`.
+                ks_dt: _mm512_set1_pd(law.ks * law.dt),
+                limit: law.limit,
+            }
+        }
+    }
+
+    /// Eight pairs' records as loaded (two a register), and their dashpots,
+    /// overlap limits and histories.
+    struct Records {
+        z: [__m512d; 4],
+        damp: __m512d,
+        limit: __m512d,
+        hist: __m512d,
+    }
+
+    /// Eight disks' centres, velocities, spins and radii.
+    struct Columns {
+        px: __m512d,
+        py: __m512d,
+        vx: __m512d,
+        vy: __m512d,
+        w: __m512d,
+        r: __m512d,
+    }
+
+    /// What the law gives eight pairs: new histories, forces, overlaps (0
+    /// apart) and arm torques; the lanes in touch (overlap > 0) and whether one
+    /// is deeper than its limit.
+    struct LawOut {
+        hist: __m512d,
+        fx: __m512d,
+        fy: __m512d,
+        delta: __m512d,
+        ti: __m512d,
+        tj: __m512d,
+        touching: u8,
+        deep: u8,
+    }
+
+    #[inline(always)]
+    fn idx(a: [i64; 8]) -> __m512i {
+        // SAFETY: eight i64 read from an array.
+        unsafe { _mm512_loadu_si512(a.as_ptr() as *const _) }
+    }
+
+    /// The dashpot, limit and history of eight `repr(C)` pair records
+    /// `[i | j, damp, limit, hist]` at `p`.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    unsafe fn records(p: *const f64) -> Records {
+        let (z0, z1, z2, z3) = unsafe {
+            (
+                _mm512_loadu_pd(p),
+                _mm512_loadu_pd(p.add(8)),
+                _mm512_loadu_pd(p.add(16)),
+                _mm512_loadu_pd(p.add(24)),
+            )
+        };
+        let (lo, hi) = (
+            idx([0, 4, 8, 12, 1, 5, 9, 13]),
+            idx([2, 6, 10, 14, 3, 7, 11, 15]),
+        );
+        // a: ij 0–3, damp 0–3; b: limit 0–3, hist 0–3; c, d the same of 4–7.
+        let a = _mm512_permutex2var_pd(z0, lo, z1);
+        let b = _mm512_permutex2var_pd(z0, hi, z1);
+        let c = _mm512_permutex2var_pd(z2, lo, z3);
+        let d = _mm512_permutex2var_pd(z2, hi, z3);
+        let (first, second) = (
+            idx([0, 1, 2, 3, 8, 9, 10, 11]),
+            idx([4, 5, 6, 7, 12, 13, 14, 15]),
+        );
+        Records {
+            z: [z0, z1, z2, z3],
+            damp: _mm512_permutex2var_pd(a, second, c),
+            limit: _mm512_permutex2var_pd(b, first, d),
+            hist: _mm512_permutex2var_pd(b, second, d),
+        }
+    }
+
+    /// Writes the eight records of `rec` back to `p` with their histories
+    /// from `hist`.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    unsafe fn store_histories(p: *mut f64, rec: &Records, hist: __m512d) {
+        for (k, z) in rec.z.iter().enumerate() {
+            let h = 8 + 2 * k as i64;
+            let z = _mm512_permutex2var_pd(*z, idx([0, 1, 2, h, 4, 5, 6, h + 1]), hist);
+            // SAFETY: the caller's eight records.
+            unsafe { _mm512_storeu_pd(p.add(8 * k), z) };
+        }
+    }
+
+    /// Writes the eight forces `[fx, fy, delta]` of `out` to `p`.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    unsafe fn store_forces(p: *mut f64, out: &LawOut) {
+        let xy = [
+            idx([0, 8, 0, 1, 9, 0, 2, 10]),
+            idx([0, 3, 11, 0, 4, 12, 0, 5]),
+            idx([13, 0, 6, 14, 0, 7, 15, 0]),
+        ];
+        let d = [
+            idx([0, 1, 8, 3, 4, 9, 6, 7]),
+            idx([10, 1, 2, 11, 4, 5, 12, 7]),
+            idx([0, 13, 2, 3, 14, 5, 6, 15]),
+        ];
+        for k in 0..3 {
+            let t = _mm512_permutex2var_pd(out.fx, xy[k], out.fy);
+            let z = _mm512_permutex2var_pd(t, d[k], out.delta);
+            // SAFETY: the caller's eight forces.
+            unsafe { _mm512_storeu_pd(p.add(8 * k), z) };
+        }
+    }
+
+    /// The first six fields of the eight disks `d` of `kin`, as columns: an
+    /// 8 × 8 transpose of their lines.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    unsafe fn columns(kin: *const DiskKin, d: [usize; 8]) -> Columns {
+        // SAFETY: the caller's disks are in `kin`, each a 64-byte aligned line.
+        let r = d.map(|k| unsafe { _mm512_load_pd(kin.add(k) as *const f64) });
+        let (l01, h01) = (
+            _mm512_unpacklo_pd(r[0], r[1]),
+            _mm512_unpackhi_pd(r[0], r[1]),
+        );
+        let (l23, h23) = (
+            _mm512_unpacklo_pd(r[2], r[3]),
+            _mm512_unpackhi_pd(r[2], r[3]),
+        );
+        let (l45, h45) = (
+            _mm512_unpacklo_pd(r[4], r[5]),
+            _mm512_unpackhi_pd(r[4], r[5]),
+        );
+        let (l67, h67) = (
+            _mm512_unpacklo_pd(r[6], r[7]),
+            _mm512_unpackhi_pd(r[6], r[7]),
+        );
+        let (lo, hi) = (
+            idx([0, 1, 8, 9, 4, 5, 12, 13]),
+            idx([2, 3, 10, 11, 6, 7, 14, 15]),
+        );
+        // aXY: fields X and Y of disks 0–3, then of 4–7 in bXY.
+        let a04 = _mm512_permutex2var_pd(l01, lo, l23);
+        let a26 = _mm512_permutex2var_pd(l01, hi, l23);
+        let a15 = _mm512_permutex2var_pd(h01, lo, h23);
+        let a37 = _mm512_permutex2var_pd(h01, hi, h23);
+        let b04 = _mm512_permutex2var_pd(l45, lo, l67);
+        let b26 = _mm512_permutex2var_pd(l45, hi, l67);
+        let b15 = _mm512_permutex2var_pd(h45, lo, h67);
+        let b37 = _mm512_permutex2var_pd(h45, hi, h67);
+        let (first, second) = (
+            idx([0, 1, 2, 3, 8, 9, 10, 11]),
+            idx([4, 5, 6, 7, 12, 13, 14, 15]),
+        );
+        Columns {
+            px: _mm512_permutex2var_pd(a04, first, b04),
+            py: _mm512_permutex2var_pd(a15, first, b15),
+            vx: _mm512_permutex2var_pd(a26, first, b26),
+            vy: _mm512_permutex2var_pd(a37, first, b37),
+            w: _mm512_permutex2var_pd(a04, second, b04),
+            r: _mm512_permutex2var_pd(a15, second, b15),
+        }
+    }
+
+    /// `-x`, exactly (the sign flipped).
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    fn neg(x: __m512d) -> __m512d {
+        _mm512_castsi512_pd(_mm512_xor_si512(
+            _mm512_castpd_si512(x),
+            _mm512_set1_epi64(i64::MIN),
+        ))
+    }
+
+    /// `x.max(0.0)` as Rust compiles it on x86: `x` where it is not below
+    /// zero (a zero of either sign kept), zero where it is NaN.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    fn max0(x: __m512d) -> __m512d {
+        let zero = _mm512_setzero_pd();
+        let m = _mm512_max_pd(zero, x);
+        _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_UNORD_Q>(x, x), m, zero)
+    }
+
+    /// The gap, normal and law of eight pairs, as [`super::Gaps::normals`]
+    /// and [`law::disk_image`] compute them for one.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    fn law_lanes(p: &Records, a: &Columns, b: &Columns, c: &Consts) -> LawOut {
+        use std::arch::x86_64::{
+            _mm512_add_pd as add, _mm512_div_pd as div, _mm512_mul_pd as mul, _mm512_sub_pd as sub,
+        };
+        let zero = _mm512_setzero_pd();
+        let dx = sub(b.px, a.px);
+        let dy = sub(b.py, a.py);
+        let rsum = add(a.r, b.r);
+        let dist = _mm512_sqrt_pd(add(mul(dx, dx), mul(dy, dy)));
+        let inv = div(_mm512_set1_pd(1.0), dist);
+        let (nx, ny) = (mul(dx, inv), mul(dy, inv));
+        let delta = sub(rsum, dist);
+        // The law runs where `!(delta <= 0)`; loads are added where `delta > 0`.
+        let law_on = _mm512_cmp_pd_mask::<_CMP_NLE_UQ>(delta, zero);
+        let touching = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(delta, zero);
+        let half_delta = mul(_mm512_set1_pd(0.5), delta);
+        let ri = sub(a.r, half_delta);
+        let rj = sub(b.r, half_delta);
+        let dvx = sub(b.vx, a.vx);
+        let dvy = sub(b.vy, a.vy);
+        let vn = add(mul(dvx, nx), mul(dvy, ny));
+        let vt = sub(
+            add(mul(neg(dvx), ny), mul(dvy, nx)),
+            add(mul(ri, a.w), mul(rj, b.w)),
+        );
+        let fn_ = sub(mul(c.kn, delta), mul(p.damp, vn));
+        let fn_ = if c.limit { max0(fn_) } else { fn_ };
+        let cap = mul(c.mu, max0(fn_));
+        // `clamp(-cap, cap)`: below the floor, then above the ceiling.
+        let x = add(p.hist, mul(c.ks_dt, vt));
+        let ncap = neg(cap);
+        let x = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_LT_OQ>(x, ncap), x, ncap);
+        let fs = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(x, cap), x, cap);
+        let fx = sub(mul(neg(fs), ny), mul(fn_, nx));
+        let fy = sub(mul(fs, nx), mul(fn_, ny));
+        let on = |v| _mm512_mask_blend_pd(law_on, zero, v);
+        LawOut {
+            hist: on(fs),
+            fx: on(fx),
+            fy: on(fy),
+            delta: on(delta),
+            ti: mul(ri, fs),
+            tj: mul(rj, fs),
+            touching,
+            deep: touching & _mm512_cmp_pd_mask::<_CMP_GT_OQ>(delta, p.limit),
+        }
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        /// 12 × 12 disks of radii 1–1.06 on a jittered lattice of pitch 1.9,
+        /// moving and spinning; every pair closer than 2.6, with histories
+        /// from none to past the friction cap either way.
+        fn scene() -> (Vec<DiskKin>, Vec<Pair>) {
+            let kin: Vec<DiskKin> = (0..144)
+                .map(|k| {
+                    let (x, y) = ((k % 12) as Real, (k / 12) as Real);
+                    let jitter = 0.07 * ((k * 7 % 5) as Real - 2.0);
+                    let p = Vec2::new(1.9 * x + jitter, 1.9 * y - 0.6 * jitter);
+                    DiskKin {
+                        p,
+                        v: Vec2::new(0.3 * y - 0.1, -0.2 * x + 0.05 * jitter),
+                        w: 0.7 - 0.1 * x * y,
+                        r: 1.0 + 0.02 * (k % 4) as Real,
+                        p0: p,
+                    }
+                })
+                .collect();
+            let mut pairs = Vec::new();
+            for i in 0..kin.len() {
+                for j in i + 1..kin.len() {
+                    if (kin[j].p - kin[i].p).norm() < 2.6 {
+                        let k = pairs.len() as Real;
+                        pairs.push(Pair {
+                            i: i as u32,
+                            j: j as u32,
+                            damp: 0.2 + 0.01 * (k % 7.0),
+                            limit: if k % 11.0 == 0.0 { 1e-3 } else { 1.0 },
+                            hist: 4.0 * ((k * 0.37).sin()),
+                        });
+                    }
+                }
+            }
+            (kin, pairs)
+        }
+
+        /// The pairs' histories, forces and overlaps, the loads, the boundary
+        /// and the deep flag after one pass, by the lanes or the scalar loop,
+        /// with the block's disks ending at `d1`.
+        fn pass(lanes: bool, law: &LawParams, d1: usize) -> (Vec<u64>, Vec<u32>, bool) {
+            let (kin, mut pairs) = scene();
+            pairs.retain(|p| (p.i as usize) < d1);
+            let mut forces = vec![PairForce::default(); pairs.len()];
+            let mut loads = vec![DiskLoad::default(); d1];
+            let (mut boundary, mut out) = (Vec::new(), [[0.0; 7]; 0]);
+            let mut s = Sums {
+                d0: 0,
+                d1,
+                loads: &mut loads,
+                boundary: &mut boundary,
+                deep: false,
+                chunk_disk: &[],
+                out: &mut out,
+                chunk: 0,
+                sum: [0.0; 6],
+                touching: 0,
+            };
+            // SAFETY: called only where the CPU has AVX-512F.
+            let done = if lanes {
+                unsafe { eval(&mut pairs, &mut forces, &kin, law, &mut s) }
+            } else {
+                0
+            };
+            let mut gap = Gaps::default();
+            for (p, f) in pairs[done..]
+                .chunks_mut(BATCH)
+                .zip(forces[done..].chunks_mut(BATCH))
+            {
+                gap.fill(p, &kin);
+                eval_batch::<false, false>(p, f, &gap, &kin, law, &NO_CELL.l, &mut s);
+            }
+            let deep = s.deep;
+            let mut bits = Vec::new();
+            for (p, f) in pairs.iter().zip(&forces) {
+                bits.extend([p.hist, f.f.x, f.f.y, f.delta].map(f64::to_bits));
+            }
+            for l in &loads {
+                bits.extend([l.f.x, l.f.y, l.t].map(f64::to_bits));
+            }
+            (bits, boundary, deep)
+        }
+
+        #[test]
+        fn the_lanes_give_the_bits_of_the_scalar_loop() {
+            if !available() {
+                eprintln!("no AVX-512F on this CPU: the lanes are not used, nothing to compare");
+                return;
+            }
+            let (kin, pairs) = scene();
+            assert!(pairs.len() % LANES != 0, "a tail for the scalar loop");
+            let touching = pairs
+                .iter()
+                .filter(|p| (kin[p.j as usize].p - kin[p.i as usize].p).norm() < 2.0)
+                .count();
+            assert!(
+                touching > 40 && touching < pairs.len() - 40,
+                "{touching} of {}",
+                pairs.len()
+            );
+            for limit in [false, true] {
+                for mu in [0.0, 0.3] {
+                    let law = LawParams {
+                        kn: 1e3,
+                        ks: 800.0,
+                        mu,
+                        dt: 1e-3,
+                        limit,
+                    };
+                    for d1 in [kin.len(), 70] {
+                        let (bits, boundary, deep) = pass(true, &law, d1);
+                        assert!(deep, "some overlap deeper than its limit");
+                        assert_eq!(d1 == kin.len(), boundary.is_empty());
+                        assert_eq!(
+                            (bits, boundary, deep),
+                            pass(false, &law, d1),
+                            "limit {limit}, mu {mu}, d1 {d1}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
