@@ -37,7 +37,4 @@ variants="head contacts_avx2 touching_first first_load_in_registers lanes integr
 BASE=${BASE:-3befe8f}
 . "$here/benches/patched_build.sh"
 patch_variants "$base" "$here/benches/contact_tries" $variants
-for csv in "${packings[@]}"; do
-  variant_rounds "$base" "$rounds" "$steps" "$csv" $variants |
-    python3 "$here/benches/variant_table.py" "$(basename "$csv" .csv)"
-done
+variant_tables "$base" "$rounds" "$steps" "$variants" "${packings[@]}"

@@ -19,7 +19,4 @@ base=$here/target/bench/lanes
 variants="head scalar"
 . "$here/benches/patched_build.sh"
 patch_variants "$base" "$here/benches/lanes" $variants
-for csv in "${packings[@]}"; do
-  variant_rounds "$base" "$rounds" "$steps" "$csv" $variants |
-    python3 "$here/benches/variant_table.py" "$(basename "$csv" .csv)"
-done
+variant_tables "$base" "$rounds" "$steps" "$variants" "${packings[@]}"

@@ -68,3 +68,14 @@ variant_rounds() {
     done
   done
 }
+
+# variant_tables DIR ROUNDS STEPS "VARIANT..." PACKING...: variant_rounds
+# on each packing, printed as a table by benches/variant_table.py.
+variant_tables() {
+  local base=$1 rounds=$2 steps=$3 variants=$4 csv; shift 4
+  for csv in "$@"; do
+    # shellcheck disable=SC2086 # the variants are words
+    variant_rounds "$base" "$rounds" "$steps" "$csv" $variants |
+      python3 "$here/benches/variant_table.py" "$(basename "$csv" .csv)"
+  done
+}

@@ -276,9 +276,14 @@ mod tests {
     /// 4 × 4 disks of radii 1–1.04 on a jittered lattice of pitch 1.9 (so
     /// neighbours overlap by different amounts), moving and spinning.
     fn disks() -> Vec<DiskKin> {
-        (0..16)
+        lattice(4)
+    }
+
+    /// `side` × `side` disks as [`disks`].
+    pub(super) fn lattice(side: usize) -> Vec<DiskKin> {
+        (0..side * side)
             .map(|k| {
-                let (x, y) = ((k % 4) as Real, (k / 4) as Real);
+                let (x, y) = ((k % side) as Real, (k / side) as Real);
                 let jitter = 0.05 * ((k * 7 % 5) as Real - 2.0);
                 let p = Vec2::new(1.9 * x + jitter, 1.9 * y - 0.5 * jitter);
                 DiskKin {

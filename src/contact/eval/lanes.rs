@@ -181,24 +181,17 @@ mod x86 {
                 _mm512_loadu_pd(p.add(24)),
             )
         };
-        let (lo, hi) = (
-            idx([0, 4, 8, 12, 1, 5, 9, 13]),
-            idx([2, 6, 10, 14, 3, 7, 11, 15]),
-        );
         // a: ij 0–3, damp 0–3; b: limit 0–3, hist 0–3; c, d the same of 4–7.
-        let a = _mm512_permutex2var_pd(z0, lo, z1);
-        let b = _mm512_permutex2var_pd(z0, hi, z1);
-        let c = _mm512_permutex2var_pd(z2, lo, z3);
-        let d = _mm512_permutex2var_pd(z2, hi, z3);
-        let (first, second) = (
-            idx([0, 1, 2, 3, 8, 9, 10, 11]),
-            idx([4, 5, 6, 7, 12, 13, 14, 15]),
-        );
+        let (lo, hi) = ([0, 4, 8, 12, 1, 5, 9, 13], [2, 6, 10, 14, 3, 7, 11, 15]);
+        let (a, b) = permute2(z0, z1, lo, hi);
+        let (c, d) = permute2(z2, z3, lo, hi);
+        let (_, damp) = halves(a, c);
+        let (limit, hist) = halves(b, d);
         Records {
             z: [z0, z1, z2, z3],
-            damp: _mm512_permutex2var_pd(a, second, c),
-            limit: _mm512_permutex2var_pd(b, first, d),
-            hist: _mm512_permutex2var_pd(b, second, d),
+            damp,
+            limit,
+            hist,
         }
     }
 
@@ -244,47 +237,52 @@ mod x86 {
     unsafe fn columns(kin: *const DiskKin, d: [usize; 8]) -> Columns {
         // SAFETY: the caller's disks are in `kin`, each a 64-byte aligned line.
         let r = d.map(|k| unsafe { _mm512_load_pd(kin.add(k) as *const f64) });
-        let (l01, h01) = (
-            _mm512_unpacklo_pd(r[0], r[1]),
-            _mm512_unpackhi_pd(r[0], r[1]),
-        );
-        let (l23, h23) = (
-            _mm512_unpacklo_pd(r[2], r[3]),
-            _mm512_unpackhi_pd(r[2], r[3]),
-        );
-        let (l45, h45) = (
-            _mm512_unpacklo_pd(r[4], r[5]),
-            _mm512_unpackhi_pd(r[4], r[5]),
-        );
-        let (l67, h67) = (
-            _mm512_unpacklo_pd(r[6], r[7]),
-            _mm512_unpackhi_pd(r[6], r[7]),
-        );
-        let (lo, hi) = (
-            idx([0, 1, 8, 9, 4, 5, 12, 13]),
-            idx([2, 3, 10, 11, 6, 7, 14, 15]),
-        );
+        // lXY, hXY: the even and the odd fields of disks X and Y, interleaved.
+        let unpack = |x: __m512d, y: __m512d| (_mm512_unpacklo_pd(x, y), _mm512_unpackhi_pd(x, y));
+        let (l01, h01) = unpack(r[0], r[1]);
+        let (l23, h23) = unpack(r[2], r[3]);
+        let (l45, h45) = unpack(r[4], r[5]);
+        let (l67, h67) = unpack(r[6], r[7]);
         // aXY: fields X and Y of disks 0–3, then of 4–7 in bXY.
-        let a04 = _mm512_permutex2var_pd(l01, lo, l23);
-        let a26 = _mm512_permutex2var_pd(l01, hi, l23);
-        let a15 = _mm512_permutex2var_pd(h01, lo, h23);
-        let a37 = _mm512_permutex2var_pd(h01, hi, h23);
-        let b04 = _mm512_permutex2var_pd(l45, lo, l67);
-        let b26 = _mm512_permutex2var_pd(l45, hi, l67);
-        let b15 = _mm512_permutex2var_pd(h45, lo, h67);
-        let b37 = _mm512_permutex2var_pd(h45, hi, h67);
-        let (first, second) = (
-            idx([0, 1, 2, 3, 8, 9, 10, 11]),
-            idx([4, 5, 6, 7, 12, 13, 14, 15]),
-        );
+        let (lo, hi) = ([0, 1, 8, 9, 4, 5, 12, 13], [2, 3, 10, 11, 6, 7, 14, 15]);
+        let (a04, a26) = permute2(l01, l23, lo, hi);
+        let (a15, a37) = permute2(h01, h23, lo, hi);
+        let (b04, b26) = permute2(l45, l67, lo, hi);
+        let (b15, b37) = permute2(h45, h67, lo, hi);
+        let (px, w) = halves(a04, b04);
+        let (py, r) = halves(a15, b15);
+        let (vx, _) = halves(a26, b26);
+        let (vy, _) = halves(a37, b37);
         Columns {
-            px: _mm512_permutex2var_pd(a04, first, b04),
-            py: _mm512_permutex2var_pd(a15, first, b15),
-            vx: _mm512_permutex2var_pd(a26, first, b26),
-            vy: _mm512_permutex2var_pd(a37, first, b37),
-            w: _mm512_permutex2var_pd(a04, second, b04),
-            r: _mm512_permutex2var_pd(a15, second, b15),
+            px,
+            py,
+            vx,
+            vy,
+            w,
+            r,
         }
+    }
+
+    /// The low halves of `a` and `b` side by side, and their high halves.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    fn halves(a: __m512d, b: __m512d) -> (__m512d, __m512d) {
+        permute2(
+            a,
+            b,
+            [0, 1, 2, 3, 8, 9, 10, 11],
+            [4, 5, 6, 7, 12, 13, 14, 15],
+        )
+    }
+
+    /// Two picks from the sixteen lanes of `a` then `b`, by `lo` and `hi`.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    fn permute2(a: __m512d, b: __m512d, lo: [i64; 8], hi: [i64; 8]) -> (__m512d, __m512d) {
+        (
+            _mm512_permutex2var_pd(a, idx(lo), b),
+            _mm512_permutex2var_pd(a, idx(hi), b),
+        )
     }
 
     /// `-x`, exactly (the sign flipped).
@@ -363,24 +361,11 @@ mod x86 {
     mod tests {
         use super::*;
 
-        /// 12 × 12 disks of radii 1–1.06 on a jittered lattice of pitch 1.9,
-        /// moving and spinning; every pair closer than 2.6, with histories
-        /// from none to past the friction cap either way.
+        /// 12 × 12 disks of the scalar loop's tests; every pair closer
+        /// than 2.6, with histories from none to past the friction cap
+        /// either way.
         fn scene() -> (Vec<DiskKin>, Vec<Pair>) {
-            let kin: Vec<DiskKin> = (0..144)
-                .map(|k| {
-                    let (x, y) = ((k % 12) as Real, (k / 12) as Real);
-                    let jitter = 0.07 * ((k * 7 % 5) as Real - 2.0);
-                    let p = Vec2::new(1.9 * x + jitter, 1.9 * y - 0.6 * jitter);
-                    DiskKin {
-                        p,
-                        v: Vec2::new(0.3 * y - 0.1, -0.2 * x + 0.05 * jitter),
-                        w: 0.7 - 0.1 * x * y,
-                        r: 1.0 + 0.02 * (k % 4) as Real,
-                        p0: p,
-                    }
-                })
-                .collect();
+            let kin = crate::contact::eval::tests::lattice(12);
             let mut pairs = Vec::new();
             for i in 0..kin.len() {
                 for j in i + 1..kin.len() {
