@@ -7,6 +7,8 @@ use crate::contact::{DiskLoad, STRESS_CHUNK};
 use crate::math::{cross, rotate, sign0, spin_velocity, Mat2, Real, Vec2};
 use crate::model::{DiskKin, GrainState};
 
+mod lanes;
+
 /// Read-only grain data the integrator needs.
 #[derive(Clone, Copy)]
 pub struct GrainConsts<'a> {
@@ -159,14 +161,17 @@ fn integrate_any(
             k,
             Mat2::zeros(),
             arm_moment,
+            lanes::available(),
         ),
         Some(l) => integrate_block::<true>(
-            first, states, kin, c, offset, loads, d_base, k, l, arm_moment,
+            first, states, kin, c, offset, loads, d_base, k, l, arm_moment, false,
         ),
     }
 }
 
-/// [`integrate_grains`], with the mean field `l` when `AFFINE`.
+/// [`integrate_grains`], with the mean field `l` when `AFFINE`; without
+/// it, runs of eight single-disk grains in lanes when `in_lanes` (the CPU
+/// has AVX-512F).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn integrate_block<const AFFINE: bool>(
@@ -180,13 +185,42 @@ fn integrate_block<const AFFINE: bool>(
     k: StepConsts,
     l: Mat2,
     arm_moment: &mut [[Real; 4]],
+    in_lanes: bool,
 ) -> (u32, Real) {
     let mut bad = u32::MAX;
     let mut worst: Real = 0.0;
     arm_moment.fill([0.0; 4]);
     let c0 = first / STRESS_CHUNK;
-    for (o, s) in states.iter_mut().enumerate() {
+    let in_lanes = !AFFINE && in_lanes;
+    let mut o = 0;
+    while o < states.len() {
         let g = first + o;
+        #[cfg(target_arch = "x86_64")]
+        if in_lanes
+            && o + lanes::LANES <= states.len()
+            && c.disk_start[g + lanes::LANES] - c.disk_start[g] == lanes::LANES as u32
+        {
+            let d = c.disk_start[g] as usize - d_base;
+            // SAFETY: the CPU has AVX-512F (`lanes::available`).
+            let b = unsafe {
+                lanes::step(
+                    g,
+                    &mut states[o..],
+                    &mut kin[d..],
+                    &loads[d..],
+                    &c,
+                    &k,
+                    &mut worst,
+                )
+            };
+            if b != 0 && bad == u32::MAX {
+                bad = (g + b.trailing_zeros() as usize) as u32;
+            }
+            o += lanes::LANES;
+            continue;
+        }
+        let s = &mut states[o];
+        o += 1;
         let (d0, d1) = (c.disk_start[g] as usize, c.disk_start[g + 1] as usize);
         if AFFINE && d1 - d0 > 1 {
             let m = &mut arm_moment[g / STRESS_CHUNK - c0];
@@ -277,6 +311,134 @@ pub fn place(kd: &mut DiskKin, s: &GrainState, off: Vec2) {
 #[cfg(all(test, target_arch = "x86_64"))]
 mod tests {
     use super::*;
+
+    /// The bits of what the integrator returns and writes.
+    fn bits_of(bad: u32, worst: Real, states: &[GrainState], kin: &[DiskKin]) -> Vec<u64> {
+        let mut bits = vec![bad as u64, worst.to_bits()];
+        for s in states {
+            bits.extend(
+                [
+                    s.pos.x, s.pos.y, s.vel.x, s.vel.y, s.theta, s.omega, s.cos, s.sin,
+                ]
+                .map(Real::to_bits),
+            );
+        }
+        for d in kin {
+            bits.extend([d.p.x, d.p.y, d.v.x, d.v.y, d.w, d.r, d.p0.x, d.p0.y].map(Real::to_bits));
+        }
+        bits
+    }
+
+    /// Runs of eight single-disk grains in lanes give the bits of the
+    /// grain-by-grain loop: states, disks, the displacement and the first
+    /// non-finite grain, on 9 disks, a clump of 3 and 10 disks (two runs
+    /// in lanes, the rest not), with and without local damping of either
+    /// kind, one grain held (no inverse mass) and one gone non-finite.
+    #[test]
+    fn the_lanes_give_the_bits_of_the_grain_loop() {
+        if !lanes::available() {
+            eprintln!("no AVX-512F on this CPU: the lanes are not used, nothing to compare");
+            return;
+        }
+        let mut disk_start: Vec<u32> = (0..=9).collect();
+        disk_start.extend((12..=22).collect::<Vec<u32>>());
+        let n = disk_start.len() - 1;
+        let disks = *disk_start.last().unwrap() as usize;
+        let offset: Vec<Vec2> = (0..disks)
+            .map(|d| match d {
+                9 => Vec2::new(0.3, 0.1),
+                10 => Vec2::new(-0.2, 0.25),
+                11 => Vec2::new(-0.1, -0.35),
+                _ => Vec2::zeros(),
+            })
+            .collect();
+        let loads: Vec<DiskLoad> = (0..disks)
+            .map(|d| DiskLoad {
+                f: Vec2::new(0.3 - 0.07 * d as Real, 0.05 * d as Real - 0.2),
+                t: 0.01 * (d as Real - 7.5),
+            })
+            .collect();
+        let mass: Vec<Real> = (0..n).map(|g| 1.0 + 0.1 * g as Real).collect();
+        let mut inv_mass: Vec<Real> = mass.iter().map(|m| 1.0 / m).collect();
+        inv_mass[3] = 0.0;
+        let inv_inertia: Vec<Real> = (0..n).map(|g| 3.0 - 0.1 * g as Real).collect();
+        let consts = GrainConsts {
+            mass: &mass,
+            inv_mass: &inv_mass,
+            inv_inertia: &inv_inertia,
+            disk_start: &disk_start,
+        };
+        let state = |g: usize| {
+            let theta = 0.3 * g as Real;
+            GrainState {
+                pos: Vec2::new(g as Real, 0.5 * g as Real),
+                // At rest on even grains, so the step's increments show
+                // bit for bit.
+                vel: Vec2::new(
+                    (g % 2) as Real * (0.1 - 0.02 * g as Real),
+                    (g % 2) as Real * (0.3 * (g % 3) as Real - 0.3),
+                ),
+                theta,
+                omega: 0.7 - 0.1 * g as Real,
+                cos: theta.cos(),
+                sin: theta.sin(),
+            }
+        };
+        for broken in [None, Some(14)] {
+            for alpha in [0.0, 0.7] {
+                for damp_contacts_only in [false, true] {
+                    let k = StepConsts {
+                        dt: 1.37e-3,
+                        gravity: Vec2::new(0.0, -9.81),
+                        alpha,
+                        damp_contacts_only,
+                        affine: None,
+                    };
+                    let run = |in_lanes: bool| {
+                        let mut states: Vec<GrainState> = (0..n).map(state).collect();
+                        if let Some(g) = broken {
+                            states[g].vel.x = Real::INFINITY;
+                        }
+                        let mut kin: Vec<DiskKin> = (0..disks)
+                            .map(|d| DiskKin {
+                                p: Vec2::zeros(),
+                                v: Vec2::zeros(),
+                                w: 0.0,
+                                r: 0.1,
+                                // The largest displacements on lanes.
+                                p0: match d {
+                                    5 => Vec2::new(-50.0, 3.0),
+                                    15 => Vec2::new(40.0, -60.0),
+                                    _ => Vec2::new(0.01 * d as Real, -0.02),
+                                },
+                            })
+                            .collect();
+                        let (bad, worst) = integrate_block::<false>(
+                            0,
+                            &mut states,
+                            &mut kin,
+                            consts,
+                            &offset,
+                            &loads,
+                            0,
+                            k,
+                            Mat2::zeros(),
+                            &mut [],
+                            in_lanes,
+                        );
+                        bits_of(bad, worst, &states, &kin)
+                    };
+                    let lanes = run(true);
+                    assert_eq!(lanes[0], broken.map_or(u32::MAX as u64, |g| g as u64));
+                    assert_eq!(
+                        lanes,
+                        run(false),
+                        "broken {broken:?}, alpha {alpha}, contacts only {damp_contacts_only}"
+                    );
+                }
+            }
+        }
+    }
 
     /// The integrator compiled with AVX2 (what runs on a CPU that has
     /// it) and for any CPU give the same bits: states, disks, the
@@ -379,22 +541,7 @@ mod tests {
                                 &mut arm,
                             )
                         };
-                        let mut bits = vec![bad as u64, worst.to_bits()];
-                        for s in &states {
-                            bits.extend(
-                                [
-                                    s.pos.x, s.pos.y, s.vel.x, s.vel.y, s.theta, s.omega, s.cos,
-                                    s.sin,
-                                ]
-                                .map(Real::to_bits),
-                            );
-                        }
-                        for d in &kin {
-                            bits.extend(
-                                [d.p.x, d.p.y, d.v.x, d.v.y, d.w, d.p0.x, d.p0.y]
-                                    .map(Real::to_bits),
-                            );
-                        }
+                        let mut bits = bits_of(bad, worst, &states, &kin);
                         bits.extend(arm[0].map(Real::to_bits));
                         bits
                     };

@@ -38,6 +38,7 @@ pub mod error;
 pub mod geometry;
 pub mod integrate;
 pub mod io;
+mod lanes;
 pub mod live;
 pub mod math;
 pub mod measure;

@@ -68,6 +68,7 @@ impl PairForce {
 /// The summed contact load on one disk in one step: force and torque about
 /// the disk centre, pair contributions in increasing pair order, then walls.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[repr(C)]
 pub struct DiskLoad {
     /// Force (N).
     pub f: Vec2,

@@ -61,6 +61,7 @@ impl Disks {
 
 /// The changing state of one grain.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[repr(C)]
 pub struct GrainState {
     /// Centre of mass (m).
     pub pos: Vec2,

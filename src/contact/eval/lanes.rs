@@ -30,6 +30,7 @@ pub(super) fn eval(
 #[cfg(target_arch = "x86_64")]
 mod x86 {
     use super::*;
+    use crate::lanes::{halves, idx, neg, permute2, transpose};
     use std::arch::x86_64::*;
 
     /// Whether this CPU runs the lanes.
@@ -162,12 +163,6 @@ mod x86 {
         deep: u8,
     }
 
-    #[inline(always)]
-    fn idx(a: [i64; 8]) -> __m512i {
-        // SAFETY: eight i64 read from an array.
-        unsafe { _mm512_loadu_si512(a.as_ptr() as *const _) }
-    }
-
     /// The dashpot, limit and history of eight `repr(C)` pair records
     /// `[i | j, damp, limit, hist]` at `p`.
     #[target_feature(enable = "avx512f")]
@@ -237,22 +232,7 @@ mod x86 {
     unsafe fn columns(kin: *const DiskKin, d: [usize; 8]) -> Columns {
         // SAFETY: the caller's disks are in `kin`, each a 64-byte aligned line.
         let r = d.map(|k| unsafe { _mm512_load_pd(kin.add(k) as *const f64) });
-        // lXY, hXY: the even and the odd fields of disks X and Y, interleaved.
-        let unpack = |x: __m512d, y: __m512d| (_mm512_unpacklo_pd(x, y), _mm512_unpackhi_pd(x, y));
-        let (l01, h01) = unpack(r[0], r[1]);
-        let (l23, h23) = unpack(r[2], r[3]);
-        let (l45, h45) = unpack(r[4], r[5]);
-        let (l67, h67) = unpack(r[6], r[7]);
-        // aXY: fields X and Y of disks 0–3, then of 4–7 in bXY.
-        let (lo, hi) = ([0, 1, 8, 9, 4, 5, 12, 13], [2, 3, 10, 11, 6, 7, 14, 15]);
-        let (a04, a26) = permute2(l01, l23, lo, hi);
-        let (a15, a37) = permute2(h01, h23, lo, hi);
-        let (b04, b26) = permute2(l45, l67, lo, hi);
-        let (b15, b37) = permute2(h45, h67, lo, hi);
-        let (px, w) = halves(a04, b04);
-        let (py, r) = halves(a15, b15);
-        let (vx, _) = halves(a26, b26);
-        let (vy, _) = halves(a37, b37);
+        let [px, py, vx, vy, w, r, _, _] = transpose(r);
         Columns {
             px,
             py,
@@ -261,38 +241,6 @@ mod x86 {
             w,
             r,
         }
-    }
-
-    /// The low halves of `a` and `b` side by side, and their high halves.
-    #[target_feature(enable = "avx512f")]
-    #[inline]
-    fn halves(a: __m512d, b: __m512d) -> (__m512d, __m512d) {
-        permute2(
-            a,
-            b,
-            [0, 1, 2, 3, 8, 9, 10, 11],
-            [4, 5, 6, 7, 12, 13, 14, 15],
-        )
-    }
-
-    /// Two picks from the sixteen lanes of `a` then `b`, by `lo` and `hi`.
-    #[target_feature(enable = "avx512f")]
-    #[inline]
-    fn permute2(a: __m512d, b: __m512d, lo: [i64; 8], hi: [i64; 8]) -> (__m512d, __m512d) {
-        (
-            _mm512_permutex2var_pd(a, idx(lo), b),
-            _mm512_permutex2var_pd(a, idx(hi), b),
-        )
-    }
-
-    /// `-x`, exactly (the sign flipped).
-    #[target_feature(enable = "avx512f")]
-    #[inline]
-    fn neg(x: __m512d) -> __m512d {
-        _mm512_castsi512_pd(_mm512_xor_si512(
-            _mm512_castpd_si512(x),
-            _mm512_set1_epi64(i64::MIN),
-        ))
     }
 
     /// `x.max(0.0)` as Rust compiles it on x86: `x` where it is not below

@@ -1,0 +1,176 @@
+//! The integrator's single-disk grains in AVX-512 lanes: eight grains at a
+//! time, their states, loads and disks' lines loaded whole and transposed
+//! in registers (`crate::lanes`), the leapfrog step lane by lane with the
+//! same operations in the same order as [`super::integrate_block`] takes
+//! for one grain, so the same bits. Used without a cell where the CPU has
+//! AVX-512F (detected at run time).
+
+use super::*;
+
+/// Grains a group of lanes holds.
+pub(super) const LANES: usize = 8;
+
+/// Whether this CPU runs the lanes.
+pub(super) fn available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static HAS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *HAS.get_or_init(|| is_x86_feature_detected!("avx512f"))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(super) use x86::step;
+
+/// The lanes on x86-64: AVX-512F intrinsics.
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use super::*;
+    use crate::lanes::{abs, permute2, rows, transpose};
+    use std::arch::x86_64::{_mm512_add_pd as add, _mm512_mul_pd as mul, _mm512_sub_pd as sub, *};
+
+    /// Steps the eight single-disk grains `g..g + 8` (`states[..8]`),
+    /// whose disks are `kin[..8]` with loads `loads[..8]`, as
+    /// [`super::super::integrate_block`] does without a cell; folds their
+    /// squared displacements into `worst` in grain order and returns the
+    /// lanes whose state became non-finite.
+    ///
+    /// # Safety
+    /// The CPU must have AVX-512F ([`available`]).
+    #[target_feature(enable = "avx512f")]
+    #[allow(clippy::too_many_arguments)]
+    pub(in crate::integrate) unsafe fn step(
+        g: usize,
+        states: &mut [GrainState],
+        kin: &mut [DiskKin],
+        loads: &[DiskLoad],
+        c: &GrainConsts,
+        k: &StepConsts,
+        worst: &mut Real,
+    ) -> u8 {
+        let (states, kin, loads) = (&mut states[..LANES], &mut kin[..LANES], &loads[..LANES]);
+        let (mass, inv_mass, inv_inertia) = (
+            &c.mass[g..g + LANES],
+            &c.inv_mass[g..g + LANES],
+            &c.inv_inertia[g..g + LANES],
+        );
+        // SAFETY: eight 64-byte states and kin lines, eight 24-byte loads
+        // and eight of each constant (the slices above), read as f64
+        // (repr(C)).
+        let (s, l, line, mass, inv_mass, inv_inertia) = unsafe {
+            (
+                transpose(rows(states.as_ptr() as *const f64)),
+                load_columns(loads.as_ptr() as *const f64),
+                transpose(rows(kin.as_ptr() as *const f64)),
+                _mm512_loadu_pd(mass.as_ptr()),
+                _mm512_loadu_pd(inv_mass.as_ptr()),
+                _mm512_loadu_pd(inv_inertia.as_ptr()),
+            )
+        };
+        let [mut px, mut py, mut vx, mut vy, mut theta, mut omega, cos, sin] = s;
+        let [cx, cy, mut t] = l;
+        let mut fx = add(cx, mul(mass, _mm512_set1_pd(k.gravity.x)));
+        let mut fy = add(cy, mul(mass, _mm512_set1_pd(k.gravity.y)));
+        if k.alpha != 0.0 {
+            let alpha = _mm512_set1_pd(k.alpha);
+            if k.damp_contacts_only {
+                fx = damped_by(fx, cx, vx, alpha);
+                fy = damped_by(fy, cy, vy, alpha);
+            } else {
+                fx = damped(fx, vx, alpha);
+                fy = damped(fy, vy, alpha);
+            }
+            t = damped(t, omega, alpha);
+        }
+        let dt = _mm512_set1_pd(k.dt);
+        let dt_inv_mass = mul(dt, inv_mass);
+        vx = add(vx, mul(dt_inv_mass, fx));
+        vy = add(vy, mul(dt_inv_mass, fy));
+        // `dt * inv_inertia * t` is `(dt * inv_inertia) * t`.
+        omega = add(omega, mul(mul(dt, inv_inertia), t));
+        px = add(px, mul(dt, vx));
+        py = add(py, mul(dt, vy));
+        theta = add(theta, mul(dt, omega));
+        let state_rows = transpose([px, py, vx, vy, theta, omega, cos, sin]);
+        // The disk's centre, velocity and spin; its radius and build
+        // position (fields 5–7) are not written.
+        let kin_rows = transpose([px, py, vx, vy, omega, omega, omega, omega]);
+        for lane in 0..LANES {
+            // SAFETY: the eight states and 64-byte aligned kin lines above.
+            unsafe {
+                _mm512_storeu_pd(states.as_mut_ptr().add(lane) as *mut f64, state_rows[lane]);
+                _mm512_mask_store_pd(kin.as_mut_ptr().add(lane) as *mut f64, 0x1F, kin_rows[lane]);
+            }
+        }
+        let (dx, dy) = (sub(px, line[6]), sub(py, line[7]));
+        let mut d2 = [0.0; LANES];
+        _mm512_storeu_pd(d2.as_mut_ptr(), add(mul(dx, dx), mul(dy, dy)));
+        for d in d2 {
+            *worst = larger(*worst, d);
+        }
+        let sum = add(add(add(add(add(px, py), vx), vy), omega), theta);
+        !_mm512_cmp_pd_mask::<_CMP_LT_OQ>(abs(sum), _mm512_set1_pd(Real::INFINITY))
+    }
+
+    /// The force, then the torque, of eight 24-byte loads at `p`.
+    ///
+    /// # Safety
+    /// `p` must point at 24 readable f64.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    unsafe fn load_columns(p: *const f64) -> [__m512d; 3] {
+        // SAFETY: the caller's 24 f64.
+        let z = unsafe {
+            [
+                _mm512_loadu_pd(p),
+                _mm512_loadu_pd(p.add(8)),
+                _mm512_loadu_pd(p.add(16)),
+            ]
+        };
+        // z: [x0 y0 t0 x1 y1 t1 x2 y2] [t2 x3 y3 t3 x4 y4 t4 x5] [y5 t5 x6 y6 t6 x7 y7 t7].
+        let (x, y) = permute2(
+            z[0],
+            z[1],
+            [0, 3, 6, 9, 12, 15, 0, 0],
+            [1, 4, 7, 10, 13, 0, 0, 0],
+        );
+        let (t, _) = permute2(z[0], z[1], [2, 5, 8, 11, 14, 0, 0, 0], [0; 8]);
+        let (x, _) = permute2(x, z[2], [0, 1, 2, 3, 4, 5, 10, 13], [0; 8]);
+        let (y, t) = (
+            permute2(y, z[2], [0, 1, 2, 3, 4, 8, 11, 14], [0; 8]).0,
+            permute2(t, z[2], [0, 1, 2, 3, 4, 9, 12, 15], [0; 8]).0,
+        );
+        [x, y, t]
+    }
+
+    /// [`sign0`] in lanes: 1, −1, or 0 (NaN too).
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    fn sign0_lanes(v: __m512d) -> __m512d {
+        let zero = _mm512_setzero_pd();
+        let pos = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(v, zero);
+        let neg = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(v, zero);
+        let s = _mm512_mask_blend_pd(neg, zero, _mm512_set1_pd(-1.0));
+        _mm512_mask_blend_pd(pos, s, _mm512_set1_pd(1.0))
+    }
+
+    /// [`damped`] in lanes: `f − (α·|f|)·sign0(v)`.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    fn damped(f: __m512d, v: __m512d, alpha: __m512d) -> __m512d {
+        sub(f, mul(mul(alpha, abs(f)), sign0_lanes(v)))
+    }
+
+    /// [`damped_by`] in lanes: `f − (α·min(|f|, |f_c|))·sign0(v)`, the
+    /// `min` as Rust compiles it on x86 (`b` where `a` is NaN).
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    fn damped_by(f: __m512d, fc: __m512d, v: __m512d, alpha: __m512d) -> __m512d {
+        let (a, b) = (abs(f), abs(fc));
+        let m = _mm512_min_pd(b, a);
+        let m = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_UNORD_Q>(a, a), m, b);
+        sub(f, mul(mul(alpha, m), sign0_lanes(v)))
+    }
+}
