@@ -191,6 +191,7 @@ fn integrate_block<const AFFINE: bool>(
     let mut worst: Real = 0.0;
     arm_moment.fill([0.0; 4]);
     let c0 = first / STRESS_CHUNK;
+    #[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))]
     let in_lanes = !AFFINE && in_lanes;
     let mut o = 0;
     while o < states.len() {

@@ -5,9 +5,8 @@
 //! for one grain, so the same bits. Used without a cell where the CPU has
 //! AVX-512F (detected at run time).
 
-use super::*;
-
 /// Grains a group of lanes holds.
+#[cfg(target_arch = "x86_64")]
 pub(super) const LANES: usize = 8;
 
 /// Whether this CPU runs the lanes.
@@ -27,7 +26,8 @@ pub(super) use x86::step;
 /// The lanes on x86-64: AVX-512F intrinsics.
 #[cfg(target_arch = "x86_64")]
 mod x86 {
-    use super::*;
+    use super::super::*;
+    use super::LANES;
     use crate::lanes::{abs, permute2, rows, transpose};
     use std::arch::x86_64::{_mm512_add_pd as add, _mm512_mul_pd as mul, _mm512_sub_pd as sub, *};
 
@@ -38,7 +38,7 @@ mod x86 {
     /// lanes whose state became non-finite.
     ///
     /// # Safety
-    /// The CPU must have AVX-512F ([`available`]).
+    /// The CPU must have AVX-512F ([`super::available`]).
     #[target_feature(enable = "avx512f")]
     #[allow(clippy::too_many_arguments)]
     pub(in crate::integrate) unsafe fn step(

@@ -11,6 +11,7 @@ use super::*;
 /// AVX-512F; returns how many it did (a multiple of eight: the rest, and
 /// all of them elsewhere, are the batches').
 #[inline]
+#[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))]
 pub(super) fn eval(
     pairs: &mut [Pair],
     forces: &mut [PairForce],
