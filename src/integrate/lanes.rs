@@ -40,7 +40,6 @@ mod x86 {
     /// # Safety
     /// The CPU must have AVX-512F ([`super::available`]).
     #[target_feature(enable = "avx512f")]
-    #[allow(clippy::too_many_arguments)]
     pub(in crate::integrate) unsafe fn step(
         g: usize,
         states: &mut [GrainState],
