@@ -161,7 +161,7 @@ fn integrate_any(
             k,
             Mat2::zeros(),
             arm_moment,
-            lanes::available(),
+            crate::lanes::available(),
         ),
         Some(l) => integrate_block::<true>(
             first, states, kin, c, offset, loads, d_base, k, l, arm_moment, false,
@@ -202,7 +202,7 @@ fn integrate_block<const AFFINE: bool>(
             && c.disk_start[g + lanes::LANES] - c.disk_start[g] == lanes::LANES as u32
         {
             let d = c.disk_start[g] as usize - d_base;
-            // SAFETY: the CPU has AVX-512F (`lanes::available`).
+            // SAFETY: the CPU has AVX-512F (`crate::lanes::available`).
             let b = unsafe {
                 lanes::step(
                     g,
@@ -337,7 +337,7 @@ mod tests {
     /// kind, one grain held (no inverse mass) and one gone non-finite.
     #[test]
     fn the_lanes_give_the_bits_of_the_grain_loop() {
-        if !lanes::available() {
+        if !crate::lanes::available() {
             eprintln!("no AVX-512F on this CPU: the lanes are not used, nothing to compare");
             return;
         }

@@ -1,6 +1,18 @@
-//! Register transposes for the AVX-512 lanes of the contact loop and the
-//! integrator: eight 64-byte records in eight registers turned into eight
-//! registers of one field each, and back.
+//! What the AVX-512 lanes of the contact loop and the integrator share:
+//! whether this CPU runs them, and the register transposes that turn eight
+//! 64-byte records in eight registers into eight registers of one field
+//! each, and back.
+
+/// Whether this CPU runs the lanes (AVX-512F, detected once).
+pub(crate) fn available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static HAS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *HAS.get_or_init(|| is_x86_feature_detected!("avx512f"))
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) use x86::*;

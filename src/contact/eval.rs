@@ -129,6 +129,25 @@ struct Sums<'a> {
     touching: u32,
 }
 
+impl Sums<'_> {
+    /// Adds a pair in contact to its disks' loads: force `f` and torque
+    /// `ti` on disk `i`, `−f` and `tj` on disk `j` (marked in `boundary`
+    /// when it is past the block).
+    #[inline(always)]
+    fn add(&mut self, i: usize, j: usize, f: Vec2, ti: Real, tj: Real) {
+        let li = &mut self.loads[i - self.d0];
+        li.f += f;
+        li.t += ti;
+        if j < self.d1 {
+            let lj = &mut self.loads[j - self.d0];
+            lj.f -= f;
+            lj.t += tj;
+        } else {
+            self.boundary.push(j as u32);
+        }
+    }
+}
+
 /// One batch of a block's pairs, their gaps in `gap`; `PERIODIC` sums
 /// the moments, `IMAGES` meets each pair through its image (shift in
 /// `gap`, velocity `l·shift`).
@@ -171,16 +190,7 @@ fn eval_batch<const PERIODIC: bool, const IMAGES: bool>(
                 s.touching += 1;
             }
             let (ti, tj) = law::arm_torques(a.r, b.r, f.delta, p.hist);
-            let li = &mut s.loads[i - s.d0];
-            li.f += f.f;
-            li.t += ti;
-            if j < s.d1 {
-                let lj = &mut s.loads[j - s.d0];
-                lj.f -= f.f;
-                lj.t += tj;
-            } else {
-                s.boundary.push(p.j);
-            }
+            s.add(i, j, f.f, ti, tj);
         }
     }
 }

@@ -9,17 +9,6 @@
 #[cfg(target_arch = "x86_64")]
 pub(super) const LANES: usize = 8;
 
-/// Whether this CPU runs the lanes.
-pub(super) fn available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        static HAS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-        *HAS.get_or_init(|| is_x86_feature_detected!("avx512f"))
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    false
-}
-
 #[cfg(target_arch = "x86_64")]
 pub(super) use x86::step;
 
@@ -31,6 +20,17 @@ mod x86 {
     use crate::lanes::{abs, permute2, rows, transpose};
     use std::arch::x86_64::{_mm512_add_pd as add, _mm512_mul_pd as mul, _mm512_sub_pd as sub, *};
 
+    // The layouts the lanes read and write as f64 (`repr(C)`).
+    const _: () = {
+        use std::mem::{align_of, offset_of, size_of};
+        assert!(size_of::<GrainState>() == 64 && offset_of!(GrainState, vel) == 16);
+        assert!(offset_of!(GrainState, theta) == 32 && offset_of!(GrainState, omega) == 40);
+        assert!(size_of::<DiskLoad>() == 24 && offset_of!(DiskLoad, t) == 16);
+        assert!(size_of::<DiskKin>() == 64 && align_of::<DiskKin>() == 64);
+        assert!(offset_of!(DiskKin, v) == 16 && offset_of!(DiskKin, w) == 32);
+        assert!(offset_of!(DiskKin, p0) == 48);
+    };
+
     /// Steps the eight single-disk grains `g..g + 8` (`states[..8]`),
     /// whose disks are `kin[..8]` with loads `loads[..8]`, as
     /// [`super::super::integrate_block`] does without a cell; folds their
@@ -38,7 +38,7 @@ mod x86 {
     /// lanes whose state became non-finite.
     ///
     /// # Safety
-    /// The CPU must have AVX-512F ([`super::available`]).
+    /// The CPU must have AVX-512F ([`crate::lanes::available`]).
     #[target_feature(enable = "avx512f")]
     pub(in crate::integrate) unsafe fn step(
         g: usize,

@@ -20,7 +20,7 @@ pub(super) fn eval(
     s: &mut Sums,
 ) -> usize {
     #[cfg(target_arch = "x86_64")]
-    if x86::available() {
+    if crate::lanes::available() {
         // SAFETY: the CPU has AVX-512F.
         return unsafe { x86::eval(pairs, forces, kin, law, s) };
     }
@@ -34,14 +34,19 @@ mod x86 {
     use crate::lanes::{halves, idx, neg, permute2, transpose};
     use std::arch::x86_64::*;
 
-    /// Whether this CPU runs the lanes.
-    pub(super) fn available() -> bool {
-        static HAS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-        *HAS.get_or_init(|| is_x86_feature_detected!("avx512f"))
-    }
-
     /// Pairs a group of lanes holds.
     const LANES: usize = 8;
+
+    // The layouts the lanes read and write as f64 (`repr(C)`).
+    const _: () = {
+        use std::mem::{align_of, offset_of, size_of};
+        assert!(size_of::<Pair>() == 32 && offset_of!(Pair, damp) == 8);
+        assert!(offset_of!(Pair, limit) == 16 && offset_of!(Pair, hist) == 24);
+        assert!(size_of::<PairForce>() == 24 && offset_of!(PairForce, delta) == 16);
+        assert!(size_of::<DiskKin>() == 64 && align_of::<DiskKin>() == 64);
+        assert!(offset_of!(DiskKin, v) == 16 && offset_of!(DiskKin, w) == 32);
+        assert!(offset_of!(DiskKin, r) == 40);
+    };
 
     /// [`super::eval`] on a CPU with AVX-512F.
     ///
@@ -94,17 +99,7 @@ mod x86 {
                 let l = touching.trailing_zeros() as usize;
                 touching &= touching - 1;
                 let (i, j) = ij[l];
-                let f = Vec2::new(fx[l], fy[l]);
-                let li = &mut s.loads[i - s.d0];
-                li.f += f;
-                li.t += ti[l];
-                if j < s.d1 {
-                    let lj = &mut s.loads[j - s.d0];
-                    lj.f -= f;
-                    lj.t += tj[l];
-                } else {
-                    s.boundary.push(j as u32);
-                }
+                s.add(i, j, Vec2::new(fx[l], fy[l]), ti[l], tj[l]);
             }
         }
         groups * LANES
@@ -381,7 +376,7 @@ mod x86 {
 
         #[test]
         fn the_lanes_give_the_bits_of_the_scalar_loop() {
-            if !available() {
+            if !crate::lanes::available() {
                 eprintln!("no AVX-512F on this CPU: the lanes are not used, nothing to compare");
                 return;
             }
