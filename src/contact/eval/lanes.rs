@@ -22,10 +22,26 @@ pub(super) fn eval(
     #[cfg(target_arch = "x86_64")]
     if crate::lanes::available() {
         // SAFETY: the CPU has AVX-512F.
-        return unsafe { x86::eval(pairs, forces, kin, law, s) };
+        return unsafe {
+            if kin.len() > PREFETCH_DISKS {
+                x86::eval::<true>(pairs, forces, kin, law, s)
+            } else {
+                x86::eval::<false>(pairs, forces, kin, law, s)
+            }
+        };
     }
     0
 }
+
+/// Disks beyond which the lanes prefetch the disk lines of the group
+/// `AHEAD` (2) groups on: past 2 MiB of lines (32,768 disks, the L2
+/// cache of this project's machines), where a group's lines mostly come
+/// from L3 or memory and the core cannot look far enough ahead by itself
+/// (15 % off the 100,000-disk step). Below it the lines are in L2 and the
+/// prefetches only cost instructions (3–10 % slower on 2,000 and 20,000
+/// disks). docs/performance.md has the runs.
+#[cfg(target_arch = "x86_64")]
+const PREFETCH_DISKS: usize = 32_768;
 
 /// The lanes on x86-64: AVX-512F intrinsics.
 #[cfg(target_arch = "x86_64")]
@@ -36,6 +52,9 @@ mod x86 {
 
     /// Pairs a group of lanes holds.
     const LANES: usize = 8;
+
+    /// Groups ahead whose disk lines are prefetched.
+    pub(super) const AHEAD: usize = 2;
 
     // The layouts the lanes read and write as f64 (`repr(C)`).
     const _: () = {
@@ -48,12 +67,13 @@ mod x86 {
         assert!(offset_of!(DiskKin, r) == 40);
     };
 
-    /// [`super::eval`] on a CPU with AVX-512F.
+    /// [`super::eval`] on a CPU with AVX-512F; `PREFETCH` prefetches the
+    /// disk lines of the group [`AHEAD`] groups on.
     ///
     /// # Safety
     /// The CPU must have AVX-512F.
     #[target_feature(enable = "avx512f")]
-    pub(super) unsafe fn eval(
+    pub(super) unsafe fn eval<const PREFETCH: bool>(
         pairs: &mut [Pair],
         forces: &mut [PairForce],
         kin: &[DiskKin],
@@ -64,6 +84,15 @@ mod x86 {
         let c = Consts::new(law);
         for g in 0..groups {
             let k0 = g * LANES;
+            if PREFETCH {
+                let at = (k0 + AHEAD * LANES).min(pairs.len() - LANES);
+                for p in &pairs[at..at + LANES] {
+                    // A hint: it reads nothing and cannot fault, wherever it points.
+                    let line = |d: u32| kin.as_ptr().wrapping_add(d as usize) as *const i8;
+                    _mm_prefetch::<_MM_HINT_T0>(line(p.i));
+                    _mm_prefetch::<_MM_HINT_T0>(line(p.j));
+                }
+            }
             let group = &mut pairs[k0..k0 + LANES];
             let mut ij = [(0usize, 0usize); LANES];
             for (l, p) in group.iter().enumerate() {
@@ -329,9 +358,9 @@ mod x86 {
         }
 
         /// The pairs' histories, forces and overlaps, the loads, the boundary
-        /// and the deep flag after one pass, by the lanes or the scalar loop,
-        /// with the block's disks ending at `d1`.
-        fn pass(lanes: bool, law: &LawParams, d1: usize) -> (Vec<u64>, Vec<u32>, bool) {
+        /// and the deep flag after one pass, by the lanes (prefetching or
+        /// not) or the scalar loop, with the block's disks ending at `d1`.
+        fn pass(lanes: Option<bool>, law: &LawParams, d1: usize) -> (Vec<u64>, Vec<u32>, bool) {
             let (kin, mut pairs) = scene();
             pairs.retain(|p| (p.i as usize) < d1);
             let mut forces = vec![PairForce::default(); pairs.len()];
@@ -350,10 +379,10 @@ mod x86 {
                 touching: 0,
             };
             // SAFETY: called only where the CPU has AVX-512F.
-            let done = if lanes {
-                unsafe { eval(&mut pairs, &mut forces, &kin, law, &mut s) }
-            } else {
-                0
+            let done = match lanes {
+                Some(false) => unsafe { eval::<false>(&mut pairs, &mut forces, &kin, law, &mut s) },
+                Some(true) => unsafe { eval::<true>(&mut pairs, &mut forces, &kin, law, &mut s) },
+                None => 0,
             };
             let mut gap = Gaps::default();
             for (p, f) in pairs[done..]
@@ -400,14 +429,14 @@ mod x86 {
                         dt: 1e-3,
                         limit,
                     };
-                    for d1 in [kin.len(), 70] {
-                        let (bits, boundary, deep) = pass(true, &law, d1);
+                    for (d1, prefetch) in [(kin.len(), false), (70, false), (kin.len(), true)] {
+                        let (bits, boundary, deep) = pass(Some(prefetch), &law, d1);
                         assert!(deep, "some overlap deeper than its limit");
                         assert_eq!(d1 == kin.len(), boundary.is_empty());
                         assert_eq!(
                             (bits, boundary, deep),
-                            pass(false, &law, d1),
-                            "limit {limit}, mu {mu}, d1 {d1}"
+                            pass(None, &law, d1),
+                            "limit {limit}, mu {mu}, d1 {d1}, prefetch {prefetch}"
                         );
                     }
                 }
