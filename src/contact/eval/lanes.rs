@@ -37,9 +37,9 @@ pub(super) fn eval(
 /// `AHEAD` (2) groups on: past 2 MiB of lines (32,768 disks, the L2
 /// cache of this project's machines), where a group's lines mostly come
 /// from L3 or memory and the core cannot look far enough ahead by itself
-/// (15 % off the 100,000-disk step). Below it the lines are in L2 and the
-/// prefetches only cost instructions (3–10 % slower on 2,000 and 20,000
-/// disks). docs/performance.md has the runs.
+/// (8–15 % off the 100,000-disk step). Below it the lines are in L2 and
+/// the prefetches gave nothing steady (from 9 % faster to 9 % slower on
+/// 2,000 and 20,000 disks). docs/performance.md has the runs.
 #[cfg(target_arch = "x86_64")]
 const PREFETCH_DISKS: usize = 32_768;
 
