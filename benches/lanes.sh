@@ -2,9 +2,12 @@
 # The AVX-512 lanes of the contact loop (src/contact/eval/lanes.rs) and of
 # the integrator (src/integrate/lanes.rs) against the scalar code they
 # replaced, in one run: builds HEAD as it is, with
-# benches/lanes/integrator_scalar.patch (the integrator's lanes never
-# chosen) and with benches/lanes/scalar.patch (neither lanes chosen: the
-# step as before them), then ROUNDS rounds, the three in turn each round,
+# benches/lanes/no_prefetch.patch and prefetch_always.patch (the contact
+# lanes never prefetching, and prefetching at every size instead of past
+# 32,768 disks), with benches/lanes/integrator_scalar.patch (the
+# integrator's lanes never chosen) and with benches/lanes/scalar.patch
+# (neither lanes chosen: the step as before them), then ROUNDS rounds, the
+# variants in turn each round,
 # of `grainlab bench --packing P --steps STEPS --json` on each packing.
 # Prints each variant's medians and minima (ns per particle-step: whole
 # step, contact loop, integrator). All give the same bits
@@ -18,7 +21,7 @@ packings=("$@")
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/benches/packings/settled_100000.csv" "$here/presets/packings/settled_clump_2000.csv")
 grep -q avx512f /proc/cpuinfo || echo "lanes.sh: this CPU has no AVX-512F; both variants run the scalar loop" >&2
 base=$here/target/bench/lanes
-variants="head integrator_scalar scalar"
+variants="head no_prefetch prefetch_always integrator_scalar scalar"
 . "$here/benches/patched_build.sh"
 patch_variants "$base" "$here/benches/lanes" $variants
 variant_tables "$base" "$rounds" "$steps" "$variants" "${packings[@]}"
