@@ -81,7 +81,7 @@ pub(super) fn eval_block<const PERIODIC: bool>(
     if !PERIODIC {
         // Eight pairs at a time in lanes where the CPU has them, the rest
         // in batches.
-        let done = lanes::eval(pairs, forces, kin, law, &mut sums);
+        let done = lanes::eval::<false>(pairs, forces, kin, law, &mut sums);
         for (pairs, forces) in pairs[done..]
             .chunks_mut(BATCH)
             .zip(forces[done..].chunks_mut(BATCH))
@@ -98,8 +98,13 @@ pub(super) fn eval_block<const PERIODIC: bool>(
     {
         let images = &images[c * BATCH..c * BATCH + pairs.len()];
         if images.iter().all(|n| *n == [0, 0]) {
-            gap.fill(pairs, kin);
-            eval_batch::<true, false>(pairs, forces, &gap, kin, law, &frame.l, &mut sums);
+            // In lanes where the CPU has them, the rest of the batch here.
+            let done = lanes::eval::<true>(pairs, forces, kin, law, &mut sums);
+            let (pairs, forces) = (&mut pairs[done..], &mut forces[done..]);
+            if !pairs.is_empty() {
+                gap.fill(pairs, kin);
+                eval_batch::<true, false>(pairs, forces, &gap, kin, law, &frame.l, &mut sums);
+            }
         } else {
             gap.fill_periodic(pairs, images, &frame.h, kin);
             eval_batch::<true, true>(pairs, forces, &gap, kin, law, &frame.l, &mut sums);
@@ -146,6 +151,31 @@ impl Sums<'_> {
             self.boundary.push(j as u32);
         }
     }
+
+    /// Adds a pair in contact to the moments of its first disk `i`'s
+    /// chunk: `l ⊗ f` (`l` from disk `i`'s centre to the other's, as met),
+    /// the stiffness sums `k_n (l_x n_x)²` and `k_n (l_y n_y)²`, and one
+    /// contact. Pairs come in order of `i`: a pair past the current chunk
+    /// stores it and moves on.
+    #[inline(always)]
+    fn moment(&mut self, i: usize, l: Vec2, n: Vec2, f: Vec2, kn: Real) {
+        if i as u32 >= self.chunk_disk[self.chunk + 1] {
+            self.out[self.chunk] = moments_of(self.sum, self.touching);
+            (self.sum, self.touching) = ([0.0; 6], 0);
+            while i as u32 >= self.chunk_disk[self.chunk + 1] {
+                self.chunk += 1;
+            }
+        }
+        let (lx, ly) = (l.x, l.y);
+        let m = &mut self.sum;
+        m[0] += lx * f.x;
+        m[1] += lx * f.y;
+        m[2] += ly * f.x;
+        m[3] += ly * f.y;
+        m[4] += kn * (lx * n.x) * (lx * n.x);
+        m[5] += kn * (ly * n.y) * (ly * n.y);
+        self.touching += 1;
+    }
 }
 
 /// One batch of a block's pairs, their gaps in `gap`; `PERIODIC` sums
@@ -171,23 +201,7 @@ fn eval_batch<const PERIODIC: bool, const IMAGES: bool>(
         if f.delta > 0.0 {
             s.deep |= f.delta > p.limit;
             if PERIODIC {
-                if i as u32 >= s.chunk_disk[s.chunk + 1] {
-                    // Pairs come in order of `i`: the chunk is done.
-                    s.out[s.chunk] = moments_of(s.sum, s.touching);
-                    (s.sum, s.touching) = ([0.0; 6], 0);
-                    while i as u32 >= s.chunk_disk[s.chunk + 1] {
-                        s.chunk += 1;
-                    }
-                }
-                let (lx, ly) = (gap.dx[slot], gap.dy[slot]);
-                let m = &mut s.sum;
-                m[0] += lx * f.f.x;
-                m[1] += lx * f.f.y;
-                m[2] += ly * f.f.x;
-                m[3] += ly * f.f.y;
-                m[4] += law.kn * (lx * n.x) * (lx * n.x);
-                m[5] += law.kn * (ly * n.y) * (ly * n.y);
-                s.touching += 1;
+                s.moment(i, Vec2::new(gap.dx[slot], gap.dy[slot]), n, f.f, law.kn);
             }
             let (ti, tj) = law::arm_torques(a.r, b.r, f.delta, p.hist);
             s.add(i, j, f.f, ti, tj);

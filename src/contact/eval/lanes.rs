@@ -1,18 +1,22 @@
-//! The contact loop of a block without a cell in AVX-512 lanes: eight
-//! pairs at a time, their records and their disks' lines loaded whole and
-//! transposed in registers, the gap, normal and law evaluated lane by lane
-//! with the same operations in the same order as the scalar loop, so the
-//! same bits; the loads are then added pair by pair in pair order, as
-//! there. Used where the CPU has AVX-512F (detected at run time).
+//! The contact loop of a block in AVX-512 lanes: eight pairs at a time,
+//! their records and their disks' lines loaded whole and transposed in
+//! registers, the gap, normal and law evaluated lane by lane with the same
+//! operations in the same order as the scalar loop, so the same bits; the
+//! loads (and in a periodic cell the chunk's moments) are then added pair
+//! by pair in pair order, as there. Used where the CPU has AVX-512F
+//! (detected at run time); in a periodic cell for the batches whose pairs
+//! all meet in the cell itself.
 
 use super::*;
 
 /// Evaluates the pairs eight at a time into `s` where the CPU has
-/// AVX-512F; returns how many it did (a multiple of eight: the rest, and
-/// all of them elsewhere, are the batches').
+/// AVX-512F, and with `MOMENTS` sums the periodic cell's moments of their
+/// pairs as met in the cell itself (no image); returns how many it did (a
+/// multiple of eight: the rest, and all of them elsewhere, are the
+/// batches').
 #[inline]
 #[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))]
-pub(super) fn eval(
+pub(super) fn eval<const MOMENTS: bool>(
     pairs: &mut [Pair],
     forces: &mut [PairForce],
     kin: &[DiskKin],
@@ -24,9 +28,9 @@ pub(super) fn eval(
         // SAFETY: the CPU has AVX-512F.
         return unsafe {
             if kin.len() > PREFETCH_DISKS {
-                x86::eval::<true>(pairs, forces, kin, law, s)
+                x86::eval::<MOMENTS, true>(pairs, forces, kin, law, s)
             } else {
-                x86::eval::<false>(pairs, forces, kin, law, s)
+                x86::eval::<MOMENTS, false>(pairs, forces, kin, law, s)
             }
         };
     }
@@ -73,7 +77,7 @@ mod x86 {
     /// # Safety
     /// The CPU must have AVX-512F.
     #[target_feature(enable = "avx512f")]
-    pub(super) unsafe fn eval<const PREFETCH: bool>(
+    pub(super) unsafe fn eval<const MOMENTS: bool, const PREFETCH: bool>(
         pairs: &mut [Pair],
         forces: &mut [PairForce],
         kin: &[DiskKin],
@@ -122,13 +126,26 @@ mod x86 {
             _mm512_storeu_pd(fy.as_mut_ptr(), out.fy);
             _mm512_storeu_pd(ti.as_mut_ptr(), out.ti);
             _mm512_storeu_pd(tj.as_mut_ptr(), out.tj);
+            let (mut dx, mut dy, mut nx, mut ny) =
+                ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            if MOMENTS {
+                _mm512_storeu_pd(dx.as_mut_ptr(), out.dx);
+                _mm512_storeu_pd(dy.as_mut_ptr(), out.dy);
+                _mm512_storeu_pd(nx.as_mut_ptr(), out.nx);
+                _mm512_storeu_pd(ny.as_mut_ptr(), out.ny);
+            }
             s.deep |= out.deep != 0;
             let mut touching = out.touching;
             while touching != 0 {
                 let l = touching.trailing_zeros() as usize;
                 touching &= touching - 1;
                 let (i, j) = ij[l];
-                s.add(i, j, Vec2::new(fx[l], fy[l]), ti[l], tj[l]);
+                let f = Vec2::new(fx[l], fy[l]);
+                if MOMENTS {
+                    let (arm, n) = (Vec2::new(dx[l], dy[l]), Vec2::new(nx[l], ny[l]));
+                    s.moment(i, arm, n, f, law.kn);
+                }
+                s.add(i, j, f, ti[l], tj[l]);
             }
         }
         groups * LANES
@@ -174,10 +191,15 @@ mod x86 {
         r: __m512d,
     }
 
-    /// What the law gives eight pairs: new histories, forces, overlaps (0
+    /// What the law gives eight pairs: their separations and normals, new histories, forces, overlaps (0
     /// apart) and arm torques; the lanes in touch (overlap > 0) and whether one
     /// is deeper than its limit.
     struct LawOut {
+        /// The centres' separations and the unit normals.
+        dx: __m512d,
+        dy: __m512d,
+        nx: __m512d,
+        ny: __m512d,
         hist: __m512d,
         fx: __m512d,
         fy: __m512d,
@@ -319,6 +341,10 @@ mod x86 {
         let fy = sub(mul(fs, nx), mul(fn_, ny));
         let on = |v| _mm512_mask_blend_pd(law_on, zero, v);
         LawOut {
+            dx,
+            dy,
+            nx,
+            ny,
             hist: on(fs),
             fx: on(fx),
             fy: on(fy),
@@ -357,32 +383,44 @@ mod x86 {
             (kin, pairs)
         }
 
-        /// The pairs' histories, forces and overlaps, the loads, the boundary
-        /// and the deep flag after one pass, by the lanes (prefetching or
-        /// not) or the scalar loop, with the block's disks ending at `d1`.
-        fn pass(lanes: Option<bool>, law: &LawParams, d1: usize) -> (Vec<u64>, Vec<u32>, bool) {
+        /// How a pass runs: in lanes (prefetching or not) or by the scalar
+        /// loop, with or without the periodic cell's moments.
+        #[derive(Clone, Copy, Debug)]
+        struct Way {
+            lanes: bool,
+            prefetch: bool,
+            moments: bool,
+        }
+
+        /// The pairs' histories, forces and overlaps, the loads, the chunks'
+        /// moments, the boundary and the deep flag after one pass, with the
+        /// block's disks ending at `d1` (and chunks at disks 40 and 90).
+        fn pass(way: Way, law: &LawParams, d1: usize) -> (Vec<u64>, Vec<u32>, bool) {
             let (kin, mut pairs) = scene();
             pairs.retain(|p| (p.i as usize) < d1);
             let mut forces = vec![PairForce::default(); pairs.len()];
             let mut loads = vec![DiskLoad::default(); d1];
-            let (mut boundary, mut out) = (Vec::new(), [[0.0; 7]; 0]);
+            let (mut boundary, mut out) = (Vec::new(), [[0.0; 7]; 3]);
             let mut s = Sums {
                 d0: 0,
                 d1,
                 loads: &mut loads,
                 boundary: &mut boundary,
                 deep: false,
-                chunk_disk: &[],
+                chunk_disk: &[0, 40, 90, u32::MAX],
                 out: &mut out,
                 chunk: 0,
                 sum: [0.0; 6],
                 touching: 0,
             };
+            let (p, f) = (&mut pairs[..], &mut forces[..]);
             // SAFETY: called only where the CPU has AVX-512F.
-            let done = match lanes {
-                Some(false) => unsafe { eval::<false>(&mut pairs, &mut forces, &kin, law, &mut s) },
-                Some(true) => unsafe { eval::<true>(&mut pairs, &mut forces, &kin, law, &mut s) },
-                None => 0,
+            let done = match (way.lanes, way.moments, way.prefetch) {
+                (false, ..) => 0,
+                (true, false, false) => unsafe { eval::<false, false>(p, f, &kin, law, &mut s) },
+                (true, false, true) => unsafe { eval::<false, true>(p, f, &kin, law, &mut s) },
+                (true, true, false) => unsafe { eval::<true, false>(p, f, &kin, law, &mut s) },
+                (true, true, true) => unsafe { eval::<true, true>(p, f, &kin, law, &mut s) },
             };
             let mut gap = Gaps::default();
             for (p, f) in pairs[done..]
@@ -390,7 +428,14 @@ mod x86 {
                 .zip(forces[done..].chunks_mut(BATCH))
             {
                 gap.fill(p, &kin);
-                eval_batch::<false, false>(p, f, &gap, &kin, law, &NO_CELL.l, &mut s);
+                if way.moments {
+                    eval_batch::<true, false>(p, f, &gap, &kin, law, &NO_CELL.l, &mut s);
+                } else {
+                    eval_batch::<false, false>(p, f, &gap, &kin, law, &NO_CELL.l, &mut s);
+                }
+            }
+            if s.touching > 0 {
+                s.out[s.chunk] = moments_of(s.sum, s.touching);
             }
             let deep = s.deep;
             let mut bits = Vec::new();
@@ -399,6 +444,15 @@ mod x86 {
             }
             for l in &loads {
                 bits.extend([l.f.x, l.f.y, l.t].map(f64::to_bits));
+            }
+            // The chunks before disk 70 have pairs in contact: moments
+            // summed, or none.
+            assert!(
+                out[..2].iter().all(|m| (m[6] > 0.0) == way.moments),
+                "{out:?}"
+            );
+            for m in &out {
+                bits.extend(m.map(f64::to_bits));
             }
             (bits, boundary, deep)
         }
@@ -429,14 +483,25 @@ mod x86 {
                         dt: 1e-3,
                         limit,
                     };
-                    for (d1, prefetch) in [(kin.len(), false), (70, false), (kin.len(), true)] {
-                        let (bits, boundary, deep) = pass(Some(prefetch), &law, d1);
+                    let ways = [(kin.len(), false), (70, false), (kin.len(), true)];
+                    let ways = ways.into_iter().flat_map(|w| [(w, false), (w, true)]);
+                    for ((d1, prefetch), moments) in ways {
+                        let lanes = Way {
+                            lanes: true,
+                            prefetch,
+                            moments,
+                        };
+                        let (bits, boundary, deep) = pass(lanes, &law, d1);
                         assert!(deep, "some overlap deeper than its limit");
                         assert_eq!(d1 == kin.len(), boundary.is_empty());
+                        let scalar = Way {
+                            lanes: false,
+                            ..lanes
+                        };
                         assert_eq!(
                             (bits, boundary, deep),
-                            pass(None, &law, d1),
-                            "limit {limit}, mu {mu}, d1 {d1}, prefetch {prefetch}"
+                            pass(scalar, &law, d1),
+                            "limit {limit}, mu {mu}, d1 {d1}, {lanes:?}"
                         );
                     }
                 }
