@@ -58,7 +58,7 @@ mod x86 {
     const LANES: usize = 8;
 
     /// Groups ahead whose disk lines are prefetched.
-    pub(super) const AHEAD: usize = 2;
+    const AHEAD: usize = 2;
 
     // The layouts the lanes read and write as f64 (`repr(C)`).
     const _: () = {
