@@ -58,13 +58,15 @@ commit_source() {
 # variant_rounds DIR ROUNDS STEPS PACKING VARIANT...: ROUNDS rounds of
 # `grainlab bench --packing PACKING --steps STEPS --json`, the variants
 # built by patch_variants DIR in turn each round; prints "VARIANT JSON"
-# lines.
+# lines. $BENCH_ARGS, when set, is added to each bench command (e.g.
+# "--threads 2").
 variant_rounds() {
   local base=$1 rounds=$2 steps=$3 csv=$4 r v; shift 4
   for r in $(seq "$rounds"); do
     for v in "$@"; do
       printf '%s ' "$v"
-      "$base/$rev/$v/grainlab" bench --packing "$csv" --steps "$steps" --json
+      # shellcheck disable=SC2086 # the extra arguments are words
+      "$base/$rev/$v/grainlab" bench --packing "$csv" --steps "$steps" --json ${BENCH_ARGS:-}
     done
   done
 }
