@@ -86,66 +86,74 @@ mod x86 {
     ) -> usize {
         let groups = pairs.len() / LANES;
         let c = Consts::new(law);
-        for g in 0..groups {
+        // Group `g` is evaluated before group `g − 1`'s loads are added:
+        // those additions branch on the irregular runs of pairs in touch,
+        // and a mispredicted branch discards only what comes after it, so
+        // the next group's loads, square roots and divisions overlap them.
+        let mut ready = [Ready::default(); 2];
+        for g in 0..=groups {
             let k0 = g * LANES;
-            if PREFETCH {
-                let at = (k0 + AHEAD * LANES).min(pairs.len() - LANES);
-                for p in &pairs[at..at + LANES] {
-                    // A hint: it reads nothing and cannot fault, wherever it points.
-                    let line = |d: u32| kin.as_ptr().wrapping_add(d as usize) as *const i8;
-                    _mm_prefetch::<_MM_HINT_T0>(line(p.i));
-                    _mm_prefetch::<_MM_HINT_T0>(line(p.j));
+            if g < groups {
+                if PREFETCH {
+                    let at = (k0 + AHEAD * LANES).min(pairs.len() - LANES);
+                    for p in &pairs[at..at + LANES] {
+                        // A hint: it reads nothing and cannot fault, wherever it points.
+                        let line = |d: u32| kin.as_ptr().wrapping_add(d as usize) as *const i8;
+                        _mm_prefetch::<_MM_HINT_T0>(line(p.i));
+                        _mm_prefetch::<_MM_HINT_T0>(line(p.j));
+                    }
                 }
+                let group = &mut pairs[k0..k0 + LANES];
+                let r = &mut ready[g % 2];
+                for (l, p) in group.iter().enumerate() {
+                    assert!((p.i as usize) < kin.len() && (p.j as usize) < kin.len());
+                    r.ij[l] = (p.i as usize, p.j as usize);
+                }
+                // SAFETY: eight 32-byte records, read as 32 f64 (repr(C)); the
+                // disks are in `kin` (checked above), 64-byte aligned lines.
+                let (rec, a, b) = unsafe {
+                    (
+                        records(group.as_ptr() as *const f64),
+                        columns(kin.as_ptr(), r.ij.map(|x| x.0)),
+                        columns(kin.as_ptr(), r.ij.map(|x| x.1)),
+                    )
+                };
+                let out = law_lanes(&rec, &a, &b, &c);
+                let forces = &mut forces[k0..k0 + LANES];
+                // SAFETY: the same eight records, and eight 24-byte forces as 24 f64
+                // (repr(C)).
+                unsafe {
+                    store_histories(group.as_mut_ptr() as *mut f64, &rec, out.hist);
+                    store_forces(forces.as_mut_ptr() as *mut f64, &out);
+                }
+                _mm512_storeu_pd(r.fx.as_mut_ptr(), out.fx);
+                _mm512_storeu_pd(r.fy.as_mut_ptr(), out.fy);
+                _mm512_storeu_pd(r.ti.as_mut_ptr(), out.ti);
+                _mm512_storeu_pd(r.tj.as_mut_ptr(), out.tj);
+                if MOMENTS {
+                    _mm512_storeu_pd(r.dx.as_mut_ptr(), out.dx);
+                    _mm512_storeu_pd(r.dy.as_mut_ptr(), out.dy);
+                    _mm512_storeu_pd(r.nx.as_mut_ptr(), out.nx);
+                    _mm512_storeu_pd(r.ny.as_mut_ptr(), out.ny);
+                }
+                r.touching = out.touching;
+                s.deep |= out.deep != 0;
             }
-            let group = &mut pairs[k0..k0 + LANES];
-            let mut ij = [(0usize, 0usize); LANES];
-            for (l, p) in group.iter().enumerate() {
-                assert!((p.i as usize) < kin.len() && (p.j as usize) < kin.len());
-                ij[l] = (p.i as usize, p.j as usize);
+            if g == 0 {
+                continue;
             }
-            // SAFETY: eight 32-byte records, read as 32 f64 (repr(C)); the
-            // disks are in `kin` (checked above), 64-byte aligned lines.
-            let (rec, a, b) = unsafe {
-                (
-                    records(group.as_ptr() as *const f64),
-                    columns(kin.as_ptr(), ij.map(|x| x.0)),
-                    columns(kin.as_ptr(), ij.map(|x| x.1)),
-                )
-            };
-            let out = law_lanes(&rec, &a, &b, &c);
-            let forces = &mut forces[k0..k0 + LANES];
-            // SAFETY: the same eight records, and eight 24-byte forces as 24 f64
-            // (repr(C)).
-            unsafe {
-                store_histories(group.as_mut_ptr() as *mut f64, &rec, out.hist);
-                store_forces(forces.as_mut_ptr() as *mut f64, &out);
-            }
-            let (mut fx, mut fy, mut ti, mut tj) =
-                ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            _mm512_storeu_pd(fx.as_mut_ptr(), out.fx);
-            _mm512_storeu_pd(fy.as_mut_ptr(), out.fy);
-            _mm512_storeu_pd(ti.as_mut_ptr(), out.ti);
-            _mm512_storeu_pd(tj.as_mut_ptr(), out.tj);
-            let (mut dx, mut dy, mut nx, mut ny) =
-                ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            if MOMENTS {
-                _mm512_storeu_pd(dx.as_mut_ptr(), out.dx);
-                _mm512_storeu_pd(dy.as_mut_ptr(), out.dy);
-                _mm512_storeu_pd(nx.as_mut_ptr(), out.nx);
-                _mm512_storeu_pd(ny.as_mut_ptr(), out.ny);
-            }
-            s.deep |= out.deep != 0;
-            let mut touching = out.touching;
+            let r = &ready[(g - 1) % 2];
+            let mut touching = r.touching;
             while touching != 0 {
                 let l = touching.trailing_zeros() as usize;
                 touching &= touching - 1;
-                let (i, j) = ij[l];
-                let f = Vec2::new(fx[l], fy[l]);
+                let (i, j) = r.ij[l];
+                let f = Vec2::new(r.fx[l], r.fy[l]);
                 if MOMENTS {
-                    let (arm, n) = (Vec2::new(dx[l], dy[l]), Vec2::new(nx[l], ny[l]));
+                    let (arm, n) = (Vec2::new(r.dx[l], r.dy[l]), Vec2::new(r.nx[l], r.ny[l]));
                     s.moment(i, arm, n, f, law.kn);
                 }
-                s.add(i, j, f, ti[l], tj[l]);
+                s.add(i, j, f, r.ti[l], r.tj[l]);
             }
         }
         groups * LANES
@@ -189,6 +197,23 @@ mod x86 {
         vy: __m512d,
         w: __m512d,
         r: __m512d,
+    }
+
+    /// A group evaluated, waiting for its loads to be added: its disks,
+    /// forces and arm torques, the lanes in touch, and with moments the
+    /// separations and normals.
+    #[derive(Clone, Copy, Default)]
+    struct Ready {
+        ij: [(usize, usize); LANES],
+        fx: [Real; LANES],
+        fy: [Real; LANES],
+        ti: [Real; LANES],
+        tj: [Real; LANES],
+        dx: [Real; LANES],
+        dy: [Real; LANES],
+        nx: [Real; LANES],
+        ny: [Real; LANES],
+        touching: u8,
     }
 
     /// What the law gives eight pairs: their separations and normals, new histories, forces, overlaps (0
