@@ -38,12 +38,14 @@ pub(super) fn eval<const MOMENTS: bool>(
 }
 
 /// Disks beyond which the lanes prefetch the disk lines of the group
-/// `AHEAD` (2) groups on: past 2 MiB of lines (32,768 disks, the L2
-/// cache of this project's machines), where a group's lines mostly come
-/// from L3 or memory and the core cannot look far enough ahead by itself
-/// (8–15 % off the 100,000-disk step). Below it the lines are in L2 and
+/// `AHEAD` (2) groups on: past 2 MiB of lines (32,768 disks, twice the
+/// 1 MiB L2 cache of a core of this project's machines), where a group's
+/// lines mostly come from L3 or memory and the core cannot look far
+/// enough ahead by itself (8–15 % off the 100,000-disk step). Below it
 /// the prefetches gave nothing steady (from 9 % faster to 9 % slower on
-/// 2,000 and 20,000 disks). docs/performance.md has the runs.
+/// 2,000 and 20,000 disks, whose lines are 0.13 and 1.3 MB), so the
+/// threshold is where they were measured to pay. docs/performance.md
+/// has the runs.
 #[cfg(target_arch = "x86_64")]
 const PREFETCH_DISKS: usize = 32_768;
 
