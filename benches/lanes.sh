@@ -2,6 +2,9 @@
 # The AVX-512 lanes of the contact loop (src/contact/eval/lanes.rs) and of
 # the integrator (src/integrate/lanes.rs) against the scalar code they
 # replaced, in one run: builds HEAD as it is, with
+# benches/lanes/not_ahead.patch (each group's loads added before the next
+# group is evaluated, the contact lanes before c1c8f7c) and two_behind.patch
+# (two groups evaluated ahead instead of one), with
 # benches/lanes/no_prefetch.patch and prefetch_always.patch (the contact
 # lanes never prefetching, and prefetching at every size instead of past
 # 32,768 disks), with benches/lanes/integrator_scalar.patch (the
@@ -12,6 +15,7 @@
 # Prints each variant's medians and minima (ns per particle-step: whole
 # step, contact loop, integrator). All give the same bits
 # (benches/same_outputs.sh; the lanes' unit tests).
+# VARIANTS="head ..." picks some of them.
 # usage: benches/lanes.sh [ROUNDS] [STEPS] [PACKING.csv ...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -21,7 +25,7 @@ packings=("$@")
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/benches/packings/settled_100000.csv" "$here/presets/packings/settled_clump_2000.csv")
 grep -q avx512f /proc/cpuinfo || echo "lanes.sh: this CPU has no AVX-512F; both variants run the scalar loop" >&2
 base=$here/target/bench/lanes
-variants="head no_prefetch prefetch_always integrator_scalar scalar"
+variants=${VARIANTS:-"head not_ahead two_behind no_prefetch prefetch_always integrator_scalar scalar"}
 . "$here/benches/patched_build.sh"
 patch_variants "$base" "$here/benches/lanes" $variants
 variant_tables "$base" "$rounds" "$steps" "$variants" "${packings[@]}"
