@@ -58,8 +58,34 @@ pub struct BenchReport {
     pub candidate_pairs: usize,
     /// Nanoseconds per disk-step spent in each phase of the step.
     pub phase_ns_per_particle_step: PhaseNs,
+    /// On several threads: each parallel block's start after its phase
+    /// was handed out and its work, µs per step, in the contact phase and
+    /// in the integration (the rest of the phase's time is the wait for
+    /// the slowest block).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub block_us_per_step: Option<BlockUs>,
     /// Walls or a periodic cell.
     pub boundary: Boundary,
+}
+
+/// The parallel blocks of the two parallel phases, block by block.
+#[derive(Debug, Clone, Serialize)]
+pub struct BlockUs {
+    /// `compute_contacts`.
+    pub compute_contacts: Vec<BlockTime>,
+    /// `integrate` (with each block's wall contacts and re-summed boundary
+    /// disks).
+    pub integrate: Vec<BlockTime>,
+}
+
+/// One block of a phase, µs per step.
+#[derive(Debug, Clone, Serialize)]
+pub struct BlockTime {
+    /// From the phase handed out to the block's start (member 0, the
+    /// calling thread, takes block 0).
+    pub start: f64,
+    /// The block's work.
+    pub work: f64,
 }
 
 /// Per-phase time of the benchmark (ns per disk per step).
@@ -203,6 +229,7 @@ impl Timed {
 
     fn start(mut sim: Simulation, warmup: u64) -> Result<Timed, BenchError> {
         sim.run(warmup)?;
+        sim.clock_blocks();
         Ok(Timed {
             rebuilds0: sim.rebuilds(),
             timers0: sim.timers(),
@@ -251,6 +278,16 @@ impl Timed {
                 integrate: phase(t1.integrate, t0.integrate),
                 measure: phase(t1.measure, t0.measure),
             },
+            block_us_per_step: sim.block_clocks().and_then(|[c, i]| {
+                let times = |c: &crate::team::BlockClock| {
+                    let t = c.mean_us().into_iter();
+                    t.map(|(start, work)| BlockTime { start, work }).collect()
+                };
+                (c.phases() > 0).then(|| BlockUs {
+                    compute_contacts: times(c),
+                    integrate: times(i),
+                })
+            }),
             boundary,
         }
     }

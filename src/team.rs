@@ -192,6 +192,36 @@ fn wait(s: &Shared, seen: u64) -> u64 {
 /// Most blocks a phase is cut into.
 pub const MAX_BLOCKS: usize = 16;
 
+/// How late each block of a phase started after the phase was handed out,
+/// and how long it ran, summed over the phases clocked (ns): a diagnostic
+/// of how evenly the members share a phase, which `grainlab bench`
+/// reports. Reads no result and changes none.
+#[derive(Debug, Default)]
+pub struct BlockClock {
+    phases: AtomicU64,
+    /// Blocks the phases were cut into (the most of any).
+    blocks: AtomicUsize,
+    start: [AtomicU64; MAX_BLOCKS],
+    work: [AtomicU64; MAX_BLOCKS],
+}
+
+impl BlockClock {
+    /// The phases clocked.
+    pub fn phases(&self) -> u64 {
+        self.phases.load(Ordering::Relaxed)
+    }
+
+    /// Each block's mean start and work per phase (µs).
+    pub fn mean_us(&self) -> Vec<(f64, f64)> {
+        let n = self.phases().max(1) as f64;
+        let us = |a: &AtomicU64| a.load(Ordering::Relaxed) as f64 / n / 1e3;
+        let blocks = self.blocks.load(Ordering::Relaxed);
+        (0..blocks)
+            .map(|b| (us(&self.start[b]), us(&self.work[b])))
+            .collect()
+    }
+}
+
 /// Cuts the first `n` elements off `rest`, which keeps the others: how a
 /// phase hands each block its part of a per-disk or per-pair array.
 pub fn take_front<'a, T>(rest: &mut &'a mut [T], n: usize) -> &'a mut [T] {
@@ -202,10 +232,12 @@ pub fn take_front<'a, T>(rest: &mut &'a mut [T], n: usize) -> &'a mut [T] {
 
 /// Runs `work(b, part)` on each of the (at most [`MAX_BLOCKS`]) `parts` of
 /// a phase, block `b`, and folds the results in block order with `join`.
-/// With a team, member `m` takes blocks `m`, `m + members`, …; without one,
-/// the blocks run in order on this thread.
+/// With a team, member `m` takes blocks `m`, `m + members`, …, and `clock`
+/// (when given) times each block; without one, the blocks run in order on
+/// this thread.
 pub fn blocks<P: Send, R: Send>(
     team: Option<&Team>,
+    clock: Option<&BlockClock>,
     parts: impl Iterator<Item = P>,
     work: impl Fn(usize, P) -> R + Sync,
     join: impl Fn(R, R) -> R,
@@ -222,14 +254,27 @@ pub fn blocks<P: Send, R: Send>(
         n += 1;
     }
     let members = team.members();
+    let handed_out = Instant::now();
     team.run(&|m| {
         for (b, slot) in slots[..n].iter().enumerate().skip(m).step_by(members) {
             let mut slot = slot.lock().unwrap_or_else(|e| e.into_inner());
             if let Some(p) = slot.0.take() {
+                let Some(c) = clock else {
+                    slot.1 = Some(work(b, p));
+                    continue;
+                };
+                let start = handed_out.elapsed();
                 slot.1 = Some(work(b, p));
+                let ns = |d: Duration| d.as_nanos() as u64;
+                c.start[b].fetch_add(ns(start), Ordering::Relaxed);
+                c.work[b].fetch_add(ns(handed_out.elapsed() - start), Ordering::Relaxed);
             }
         }
     });
+    if let Some(c) = clock {
+        c.phases.fetch_add(1, Ordering::Relaxed);
+        c.blocks.fetch_max(n, Ordering::Relaxed);
+    }
     slots
         .into_iter()
         .take(n)
@@ -266,8 +311,10 @@ mod tests {
         for t in [None, Some(&team)] {
             let mut data = vec![0u64; 10];
             let parts = data.chunks_mut(2);
+            let clock = BlockClock::default();
             let r = blocks(
                 t,
+                Some(&clock),
                 parts,
                 |b, c: &mut [u64]| {
                     c.fill(b as u64);
@@ -280,6 +327,14 @@ mod tests {
             );
             assert_eq!(r, Some(vec![0, 1, 2, 3, 4]));
             assert_eq!(data, [0, 0, 1, 1, 2, 2, 3, 3, 4, 4]);
+            // Only a team's blocks are clocked: all five of them, once.
+            let times = clock.mean_us();
+            assert_eq!(clock.phases(), t.is_some() as u64);
+            assert_eq!(times.len(), if t.is_some() { 5 } else { 0 });
+            assert!(
+                times.iter().all(|&(s, w)| s >= 0.0 && w >= 0.0),
+                "{times:?}"
+            );
         }
     }
 

@@ -194,6 +194,49 @@ fn bench_json_has_the_documented_keys() {
     // loaded, horizontal ones touch within round-off.
     let c = v["contacts"].as_u64().unwrap();
     assert!((90..=180).contains(&c), "contacts {c}");
+    // 100 grains stay serial: no blocks to clock.
+    assert_eq!(v["parallel_blocks"], 1);
+    assert!(v.get("block_us_per_step").is_none(), "{v}");
+
+    // 70 x 70 grains split in two: each phase's two blocks clocked.
+    let mut csv = String::from("x,y,r\n");
+    for i in 0..70 {
+        for j in 0..70 {
+            let (x, y) = (2e-4 + 4e-4 * i as f64, 2e-4 + 4e-4 * j as f64);
+            csv += &format!("{x},{y},2e-4\n");
+        }
+    }
+    let big = write(&d, "lattice70.csv", &csv, Some("0 0.028 0 0.028"));
+    let out = Command::new(env!("CARGO_BIN_EXE_grainlab"))
+        .args([
+            "bench",
+            "--steps",
+            "20",
+            "--json",
+            "--threads",
+            "2",
+            "--packing",
+        ])
+        .arg(&big)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["parallel_blocks"], 2, "{v}");
+    for phase in ["compute_contacts", "integrate"] {
+        let blocks = v["block_us_per_step"][phase]
+            .as_array()
+            .expect("clocked blocks");
+        assert_eq!(blocks.len(), 2, "{v}");
+        for b in blocks {
+            assert!(b["work"].as_f64().unwrap() > 0.0, "{v}");
+            assert!(b["start"].as_f64().unwrap() >= 0.0, "{v}");
+        }
+    }
 
     // --periodic times the walled scene and the cell on the same grains in
     // alternating slices, the same steps each, and gives their ratio.

@@ -50,7 +50,7 @@ pub fn bench(
 }
 
 fn text(r: &BenchReport) -> String {
-    format!(
+    let mut s = format!(
         "{} disks in {} grains{}; threads: {}, parallel blocks: {}; {} steps in {:.3} s\n\
          {:.1} ns per particle-step, {:.1} ns per grain-step\n\
          {} contacts, {:.3e} contacts per second, {} neighbour rebuilds, {:.0} heap bytes per disk",
@@ -70,5 +70,21 @@ fn text(r: &BenchReport) -> String {
         r.contacts_per_s,
         r.rebuilds,
         r.heap_bytes_per_disk
-    )
+    );
+    if let Some(b) = &r.block_us_per_step {
+        for (phase, blocks) in [
+            ("contact phase", &b.compute_contacts),
+            ("integration", &b.integrate),
+        ] {
+            let each: Vec<String> = blocks
+                .iter()
+                .map(|t| format!("{:.1} from {:.2}", t.work, t.start))
+                .collect();
+            s += &format!(
+                "\n{phase}, µs per step, each block's work from its start: {}",
+                each.join(", ")
+            );
+        }
+    }
+    s
 }

@@ -418,7 +418,7 @@ mod tests {
         c.merge_pairs(&mut pairs(&kin), kin.len());
         c.set_walls(&mut Vec::new(), kin.len());
         c.set_blocks(1, &disk_start);
-        c.evaluate(&kin, &law, None, None);
+        c.evaluate(&kin, &law, None, None, None);
         assert!(c.active_pairs() >= 12, "the lattice's neighbours touch");
         let bits = |l: &DiskLoad| [l.f.x.to_bits(), l.f.y.to_bits(), l.t.to_bits()];
         let gathered: Vec<_> = (0..kin.len())

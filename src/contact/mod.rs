@@ -10,7 +10,7 @@ use eval::{eval_block, Block, Moments, NO_CELL};
 
 use crate::math::{Mat2, Real, Vec2};
 use crate::model::{cell::image, DiskKin};
-use crate::team::{take_front, Team};
+use crate::team::{take_front, BlockClock, Team};
 use law::LawParams;
 
 /// A candidate pair of disks `i < j` of different grains, with its history.
@@ -283,11 +283,13 @@ impl Contacts {
     /// not in touch add exact zeros and change no sum, so they mark nothing.
     ///
     /// In a periodic cell (`frame`), each pair is met through its image.
+    /// `clock` times the blocks run on a team.
     pub fn evaluate(
         &mut self,
         kin: &[DiskKin],
         law: &LawParams,
         team: Option<&Team>,
+        clock: Option<&BlockClock>,
         frame: Option<&CellFrame>,
     ) -> bool {
         let nb = self.blocks();
@@ -323,6 +325,7 @@ impl Contacts {
         });
         crate::team::blocks(
             team,
+            clock,
             parts,
             |b, (p, f, l, img, m, boundary)| {
                 let block = Block {

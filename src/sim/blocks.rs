@@ -30,6 +30,8 @@ pub(super) struct BlockCtx<'a> {
     pub(super) k_wall: Real,
     /// Clip the wall contacts' damped force at zero.
     pub(super) damping_limit: bool,
+    /// Times the blocks run on a team.
+    pub(super) clock: Option<&'a BlockClock>,
 }
 
 /// What phase 2 found.
@@ -79,6 +81,7 @@ pub(super) fn finish_blocks(
     });
     crate::team::blocks(
         team,
+        ctx.clock,
         parts,
         |b, (s, k, l, w, m)| finish_block(ctx, b, s, k, l, w, m),
         BlockOut::join,

@@ -30,7 +30,7 @@ use crate::model::{
 };
 use crate::params::{LocalDampingOn, Params, TimeStep};
 use crate::scene::{GrainSpec, Scene};
-use crate::team::{take_front, Team, MAX_BLOCKS};
+use crate::team::{take_front, BlockClock, Team, MAX_BLOCKS};
 use crate::timestep::TimeStepper;
 use std::time::{Duration, Instant};
 
@@ -110,6 +110,9 @@ struct Workspace {
     stepper: TimeStepper,
     team: Option<Team>,
     timers: PhaseTimers,
+    /// The team's blocks clocked, the contact phase's and the
+    /// integration's ([`Simulation::clock_blocks`]).
+    clocks: Option<Box<[BlockClock; 2]>>,
     /// The grains moved by hand, whose work the energy guard books.
     kinematic_list: Vec<u32>,
     /// The least width the cell may have: twice the largest grain's
@@ -285,6 +288,7 @@ impl Simulation {
             &self.state.disks.kin,
             &law,
             self.work.team.as_ref(),
+            self.work.clocks.as_ref().map(|c| &c[0]),
             frame.as_ref(),
         )
     }
@@ -395,6 +399,7 @@ impl Simulation {
             },
             k_wall: self.state.params.k_wall,
             damping_limit: self.state.params.damping_limit,
+            clock: self.work.clocks.as_ref().map(|c| &c[1]),
         };
         let out = finish_blocks(
             &ctx,

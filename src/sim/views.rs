@@ -51,6 +51,16 @@ impl Simulation {
     pub fn timers(&self) -> PhaseTimers {
         self.work.timers
     }
+    /// Clocks the thread team's blocks from now on, afresh (a diagnostic:
+    /// it changes no result; a serial scene has no team to clock).
+    pub fn clock_blocks(&mut self) {
+        self.work.clocks = Some(Default::default());
+    }
+    /// The team's blocks as clocked since [`Simulation::clock_blocks`]:
+    /// the contact phase's and the integration's.
+    pub fn block_clocks(&self) -> Option<&[crate::team::BlockClock; 2]> {
+        self.work.clocks.as_deref()
+    }
     /// Neighbour-list builds so far (including the first).
     pub fn rebuilds(&self) -> u64 {
         self.state.rebuilds
