@@ -5,7 +5,8 @@
 //! whole phase of a 20,000-disk step on two threads. The team's helpers
 //! instead spin between phases for a while ([`SPIN`]) before they park, and
 //! member `m` always runs the same share of the work, so a block's data stays
-//! in one core's cache from phase to phase.
+//! in one core's cache from phase to phase. A [`BlockClock`] given to
+//! [`blocks`] times each block of a phase (the bench's diagnostic).
 
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicPtr, AtomicU64, AtomicUsize, Ordering};

@@ -3,7 +3,9 @@
 //! registers, the gap, normal and law evaluated lane by lane with the same
 //! operations in the same order as the scalar loop, so the same bits; the
 //! loads (and in a periodic cell the chunk's moments) are then added pair
-//! by pair in pair order, as there. Used where the CPU has AVX-512F
+//! by pair in pair order, as there, one group behind the evaluation so
+//! that a group's long chains overlap the previous group's additions.
+//! Used where the CPU has AVX-512F
 //! (detected at run time); in a periodic cell for the batches whose pairs
 //! all meet in the cell itself.
 
