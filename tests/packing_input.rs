@@ -144,31 +144,27 @@ fn malformed_files_name_file_line_and_problem() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.csv"));
 }
 
-#[test]
-fn bench_json_has_the_documented_keys() {
-    let d = tmp("bench");
+/// An `n` × `n` lattice of touching 0.2 mm disks in its box, written to
+/// `d/name`.
+fn lattice(d: &std::path::Path, name: &str, n: usize) -> std::path::PathBuf {
     let mut csv = String::from("x,y,r\n");
-    for i in 0..10 {
-        for j in 0..10 {
-            csv += &format!(
-                "{},{},2e-4\n",
-                2e-4 + 4e-4 * i as f64,
-                2e-4 + 4e-4 * j as f64
-            );
+    for i in 0..n {
+        for j in 0..n {
+            let (x, y) = (2e-4 + 4e-4 * i as f64, 2e-4 + 4e-4 * j as f64);
+            csv += &format!("{x},{y},2e-4\n");
         }
     }
-    let p = write(&d, "lattice.csv", &csv, Some("0 0.004 0 0.004"));
+    let side = 4e-4 * n as f64;
+    write(d, name, &csv, Some(&format!("0 {side} 0 {side}")))
+}
+
+/// `grainlab bench --json` with `args` on `packing`, parsed.
+fn bench_json(args: &[&str], packing: &std::path::Path) -> serde_json::Value {
     let out = Command::new(env!("CARGO_BIN_EXE_grainlab"))
-        .args([
-            "bench",
-            "--steps",
-            "50",
-            "--json",
-            "--threads",
-            "2",
-            "--packing",
-        ])
-        .arg(&p)
+        .arg("bench")
+        .args(args)
+        .args(["--json", "--packing"])
+        .arg(packing)
         .output()
         .unwrap();
     assert!(
@@ -176,7 +172,14 @@ fn bench_json_has_the_documented_keys() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn bench_json_has_the_documented_keys() {
+    let d = tmp("bench");
+    let p = lattice(&d, "lattice.csv", 10);
+    let v = bench_json(&["--steps", "50", "--threads", "2"], &p);
     for key in [
         "steps",
         "wall_s",
@@ -199,33 +202,8 @@ fn bench_json_has_the_documented_keys() {
     assert!(v.get("block_us_per_step").is_none(), "{v}");
 
     // 70 x 70 grains split in two: each phase's two blocks clocked.
-    let mut csv = String::from("x,y,r\n");
-    for i in 0..70 {
-        for j in 0..70 {
-            let (x, y) = (2e-4 + 4e-4 * i as f64, 2e-4 + 4e-4 * j as f64);
-            csv += &format!("{x},{y},2e-4\n");
-        }
-    }
-    let big = write(&d, "lattice70.csv", &csv, Some("0 0.028 0 0.028"));
-    let out = Command::new(env!("CARGO_BIN_EXE_grainlab"))
-        .args([
-            "bench",
-            "--steps",
-            "20",
-            "--json",
-            "--threads",
-            "2",
-            "--packing",
-        ])
-        .arg(&big)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let big = lattice(&d, "lattice70.csv", 70);
+    let v = bench_json(&["--steps", "20", "--threads", "2"], &big);
     assert_eq!(v["parallel_blocks"], 2, "{v}");
     for phase in ["compute_contacts", "integrate"] {
         let blocks = v["block_us_per_step"][phase]
@@ -240,24 +218,7 @@ fn bench_json_has_the_documented_keys() {
 
     // --periodic times the walled scene and the cell on the same grains in
     // alternating slices, the same steps each, and gives their ratio.
-    let out = Command::new(env!("CARGO_BIN_EXE_grainlab"))
-        .args([
-            "bench",
-            "--steps",
-            "50",
-            "--json",
-            "--periodic",
-            "--packing",
-        ])
-        .arg(&p)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = bench_json(&["--steps", "50", "--periodic"], &p);
     assert_eq!(v["walls"]["boundary"], "walls", "{v}");
     assert_eq!(v["periodic"]["boundary"], "periodic", "{v}");
     assert_eq!(
