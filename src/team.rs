@@ -255,12 +255,12 @@ pub fn blocks<P: Send, R: Send>(
         n += 1;
     }
     let members = team.members();
-    let handed_out = Instant::now();
+    let clock = clock.map(|c| (c, Instant::now()));
     team.run(&|m| {
         for (b, slot) in slots[..n].iter().enumerate().skip(m).step_by(members) {
             let mut slot = slot.lock().unwrap_or_else(|e| e.into_inner());
             if let Some(p) = slot.0.take() {
-                let Some(c) = clock else {
+                let Some((c, handed_out)) = clock else {
                     slot.1 = Some(work(b, p));
                     continue;
                 };
@@ -272,7 +272,7 @@ pub fn blocks<P: Send, R: Send>(
             }
         }
     });
-    if let Some(c) = clock {
+    if let Some((c, _)) = clock {
         c.phases.fetch_add(1, Ordering::Relaxed);
         c.blocks.fetch_max(n, Ordering::Relaxed);
     }
