@@ -71,6 +71,8 @@ pub struct BenchReport {
 /// The parallel blocks of the two parallel phases, block by block.
 #[derive(Debug, Clone, Serialize)]
 pub struct BlockUs {
+    /// The edges (µs) of each block's `start_counts`.
+    pub start_edges_us: Vec<u64>,
     /// `compute_contacts`.
     pub compute_contacts: Vec<BlockTime>,
     /// `integrate` (with each block's wall contacts and re-summed boundary
@@ -86,6 +88,9 @@ pub struct BlockTime {
     pub start: f64,
     /// The block's work.
     pub work: f64,
+    /// The steps by how late the block started: below each of
+    /// `start_edges_us` in turn, and the last at or past them all.
+    pub start_counts: Vec<u64>,
 }
 
 /// Per-phase time of the benchmark (ns per disk per step).
@@ -280,10 +285,16 @@ impl Timed {
             },
             block_us_per_step: sim.block_clocks().and_then(|[c, i]| {
                 let times = |c: &crate::team::BlockClock| {
-                    let t = c.mean_us().into_iter();
-                    t.map(|(start, work)| BlockTime { start, work }).collect()
+                    let t = c.mean_us().into_iter().zip(c.start_counts());
+                    let time = |((start, work), start_counts)| BlockTime {
+                        start,
+                        work,
+                        start_counts,
+                    };
+                    t.map(time).collect()
                 };
                 (c.phases() > 0).then(|| BlockUs {
+                    start_edges_us: crate::team::START_EDGES_US.to_vec(),
                     compute_contacts: times(c),
                     integrate: times(i),
                 })

@@ -204,7 +204,13 @@ pub struct BlockClock {
     blocks: AtomicUsize,
     start: [AtomicU64; MAX_BLOCKS],
     work: [AtomicU64; MAX_BLOCKS],
+    /// Each block's phases counted by how late it started: below each of
+    /// [`START_EDGES_US`] in turn, and the last at or past them all.
+    starts: [[AtomicU64; START_EDGES_US.len() + 1]; MAX_BLOCKS],
 }
+
+/// The edges (µs) of [`BlockClock::start_counts`].
+pub const START_EDGES_US: [u64; 9] = [1, 2, 5, 10, 20, 50, 100, 200, 500];
 
 impl BlockClock {
     /// The phases clocked.
@@ -220,6 +226,13 @@ impl BlockClock {
         (0..blocks)
             .map(|b| (us(&self.start[b]), us(&self.work[b])))
             .collect()
+    }
+
+    /// Each block's phases by how late it started (see [`START_EDGES_US`]).
+    pub fn start_counts(&self) -> Vec<Vec<u64>> {
+        let blocks = self.blocks.load(Ordering::Relaxed);
+        let count = |c: &[AtomicU64]| c.iter().map(|n| n.load(Ordering::Relaxed)).collect();
+        self.starts[..blocks].iter().map(|c| count(c)).collect()
     }
 }
 
@@ -268,6 +281,8 @@ pub fn blocks<P: Send, R: Send>(
                 slot.1 = Some(work(b, p));
                 let ns = |d: Duration| d.as_nanos() as u64;
                 c.start[b].fetch_add(ns(start), Ordering::Relaxed);
+                let late = START_EDGES_US.partition_point(|&e| start.as_micros() as u64 >= e);
+                c.starts[b][late].fetch_add(1, Ordering::Relaxed);
                 c.work[b].fetch_add(ns(handed_out.elapsed() - start), Ordering::Relaxed);
             }
         }

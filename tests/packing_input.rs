@@ -213,6 +213,12 @@ fn bench_json_has_the_documented_keys() {
         for b in blocks {
             assert!(b["work"].as_f64().unwrap() > 0.0, "{v}");
             assert!(b["start"].as_f64().unwrap() >= 0.0, "{v}");
+            // Every timed step once, by how late the block started.
+            let counts = b["start_counts"].as_array().unwrap();
+            let edges = v["block_us_per_step"]["start_edges_us"].as_array().unwrap();
+            assert_eq!(counts.len(), edges.len() + 1, "{v}");
+            let steps: u64 = counts.iter().map(|c| c.as_u64().unwrap()).sum();
+            assert_eq!(steps, 20, "{v}");
         }
     }
 
