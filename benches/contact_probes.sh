@@ -29,16 +29,14 @@
 # usage: benches/contact_probes.sh [ROUNDS] [STEPS] [PACKING.csv ...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-rounds=${1:-5}; steps=${2:-2000}; shift 2 || shift $# || true
-[ "$rounds" -ge 1 ] 2>/dev/null || { echo "contact_probes.sh: ROUNDS must be 1 or more, not '$rounds'" >&2; exit 2; }
-packings=("$@")
+. "$here/benches/patched_build.sh"
+bench_args contact_probes.sh 5 "$@"
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv")
 base=$here/target/bench/contact_probes
 variants="head f32_normals no_force_store law_twice touching_only no_bounds_checks"
 # The patches are of the scalar contact loop before the lanes (commit
 # 3befe8f), and are built on it; BASE=<commit> builds them on another.
 BASE=${BASE:-3befe8f}
-. "$here/benches/patched_build.sh"
 patch_variants "$base" "$here/benches/contact_probes" $variants
 # The clock: 4·10⁹ dependent one-cycle additions.
 cat >"$base/clock.c" <<'EOF'

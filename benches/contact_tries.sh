@@ -26,15 +26,13 @@
 # usage: benches/contact_tries.sh [ROUNDS] [STEPS] [PACKING.csv ...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-rounds=${1:-7}; steps=${2:-2000}; shift 2 || shift $# || true
-[ "$rounds" -ge 1 ] 2>/dev/null || { echo "contact_tries.sh: ROUNDS must be 1 or more, not '$rounds'" >&2; exit 2; }
-packings=("$@")
+. "$here/benches/patched_build.sh"
+bench_args contact_tries.sh 7 "$@"
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/presets/packings/settled_clump_2000.csv")
 base=$here/target/bench/contact_tries
 variants="head contacts_avx2 touching_first first_load_in_registers lanes integrator_plain"
 # The patches are of the scalar contact loop before the lanes (commit
 # 3befe8f), and are built on it; BASE=<commit> builds them on another.
 BASE=${BASE:-3befe8f}
-. "$here/benches/patched_build.sh"
 patch_variants "$base" "$here/benches/contact_tries" $variants
 variant_tables "$base" "$rounds" "$steps" "$variants" "${packings[@]}"

@@ -19,13 +19,11 @@
 # usage: benches/lanes.sh [ROUNDS] [STEPS] [PACKING.csv ...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-rounds=${1:-5}; steps=${2:-2000}; shift 2 || shift $# || true
-[ "$rounds" -ge 1 ] 2>/dev/null || { echo "lanes.sh: ROUNDS must be 1 or more, not '$rounds'" >&2; exit 2; }
-packings=("$@")
+. "$here/benches/patched_build.sh"
+bench_args lanes.sh 5 "$@"
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/benches/packings/settled_100000.csv" "$here/presets/packings/settled_clump_2000.csv")
-grep -q avx512f /proc/cpuinfo || echo "lanes.sh: this CPU has no AVX-512F; both variants run the scalar loop" >&2
+grep -q avx512f /proc/cpuinfo || echo "lanes.sh: this CPU has no AVX-512F; every variant runs the scalar loop" >&2
 base=$here/target/bench/lanes
 variants=${VARIANTS:-"head not_ahead two_behind no_prefetch prefetch_always integrator_scalar scalar"}
-. "$here/benches/patched_build.sh"
 patch_variants "$base" "$here/benches/lanes" $variants
 variant_tables "$base" "$rounds" "$steps" "$variants" "${packings[@]}"

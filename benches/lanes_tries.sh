@@ -28,15 +28,13 @@
 # usage: benches/lanes_tries.sh [ROUNDS] [STEPS] [PACKING.csv ...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-rounds=${1:-5}; steps=${2:-2000}; shift 2 || shift $# || true
-[ "$rounds" -ge 1 ] 2>/dev/null || { echo "lanes_tries.sh: ROUNDS must be 1 or more, not '$rounds'" >&2; exit 2; }
-packings=("$@")
+. "$here/benches/patched_build.sh"
+bench_args lanes_tries.sh 5 "$@"
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/benches/packings/settled_100000.csv")
 export BASE=${BASE:-af98d0b}
 base=$here/target/bench/lanes_tries
 lanes="head first_load_held all_lanes_added first_disk_window vector_bounds_check"
 cuts="head cuts_by_time cuts_by_work"
-. "$here/benches/patched_build.sh"
 # shellcheck disable=SC2086 # the variants are words
 patch_variants "$base" "$here/benches/lanes_tries" $lanes cuts_by_time cuts_by_work
 echo "one thread:"

@@ -1,4 +1,17 @@
-# Sourced by the bench scripts that build other trees than the checkout:
+# Sourced by the bench scripts that build other trees than the checkout.
+#
+# bench_args NAME ROUNDS [ARG...] reads the usage they share, `[ROUNDS]
+# [STEPS] [PACKING.csv ...]`: sets $rounds (default ROUNDS), $steps
+# (default 2000) and the array packings (the rest, empty when none), and
+# stops the script with status 2, naming NAME, on a ROUNDS below 1.
+bench_args() {
+  local name=$1 default=$2; shift 2
+  rounds=${1:-$default}; steps=${2:-2000}; shift 2 || shift $# || true
+  [ "$rounds" -ge 1 ] 2>/dev/null || { echo "$name: ROUNDS must be 1 or more, not '$rounds'" >&2; exit 2; }
+  packings=("$@")
+}
+
+#
 # patched_build DIR TARGET PATCH... builds the committed tree ($BASE, HEAD
 # when unset) with the given patch files applied (none: as it is) into
 # DIR/grainlab, sharing the cargo target directory TARGET; a binary

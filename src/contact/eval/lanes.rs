@@ -5,9 +5,8 @@
 //! loads (and in a periodic cell the chunk's moments) are then added pair
 //! by pair in pair order, as there, one group behind the evaluation so
 //! that a group's long chains overlap the previous group's additions.
-//! Used where the CPU has AVX-512F
-//! (detected at run time); in a periodic cell for the batches whose pairs
-//! all meet in the cell itself.
+//! Used where the CPU has AVX-512F (detected at run time); in a periodic
+//! cell for the batches whose pairs all meet in the cell itself.
 
 use super::*;
 
@@ -220,9 +219,9 @@ mod x86 {
         touching: u8,
     }
 
-    /// What the law gives eight pairs: their separations and normals, new histories, forces, overlaps (0
-    /// apart) and arm torques; the lanes in touch (overlap > 0) and whether one
-    /// is deeper than its limit.
+    /// What the law gives eight pairs: their separations and normals, new
+    /// histories, forces, overlaps (0 apart) and arm torques; the lanes in
+    /// touch (overlap > 0) and whether one is deeper than its limit.
     struct LawOut {
         /// The centres' separations and the unit normals.
         dx: __m512d,
