@@ -149,6 +149,7 @@ fn integrate_any(
     k: StepConsts,
     arm_moment: &mut [[Real; 4]],
 ) -> (u32, Real) {
+    let in_lanes = crate::lanes::available();
     match k.affine {
         None => integrate_block::<false>(
             first,
@@ -161,18 +162,19 @@ fn integrate_any(
             k,
             Mat2::zeros(),
             arm_moment,
-            crate::lanes::available(),
+            in_lanes,
         ),
         Some(l) => integrate_block::<true>(
-            first, states, kin, c, offset, loads, d_base, k, l, arm_moment, false,
+            first, states, kin, c, offset, loads, d_base, k, l, arm_moment, in_lanes,
         ),
     }
 }
 
-/// [`integrate_grains`], with the mean field `l` when `AFFINE`; without
-/// it, runs of eight single-disk grains in lanes when `in_lanes` (the CPU
-/// has AVX-512F).
+/// [`integrate_grains`], with the mean field `l` when `AFFINE`; runs of
+/// eight single-disk grains in lanes when `in_lanes` (the CPU has
+/// AVX-512F).
 #[allow(clippy::too_many_arguments)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))]
 #[inline(always)]
 fn integrate_block<const AFFINE: bool>(
     first: usize,
@@ -191,8 +193,6 @@ fn integrate_block<const AFFINE: bool>(
     let mut worst: Real = 0.0;
     arm_moment.fill([0.0; 4]);
     let c0 = first / STRESS_CHUNK;
-    #[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))]
-    let in_lanes = !AFFINE && in_lanes;
     let mut o = 0;
     while o < states.len() {
         let g = first + o;
@@ -204,13 +204,14 @@ fn integrate_block<const AFFINE: bool>(
             let d = c.disk_start[g] as usize - d_base;
             // SAFETY: the CPU has AVX-512F (`crate::lanes::available`).
             let b = unsafe {
-                lanes::step(
+                lanes::step::<AFFINE>(
                     g,
                     &mut states[o..],
                     &mut kin[d..],
                     &loads[d..],
                     &c,
                     &k,
+                    &l,
                     &mut worst,
                 )
             };
@@ -334,7 +335,8 @@ mod tests {
     /// grain-by-grain loop: states, disks, the displacement and the first
     /// non-finite grain, on 9 disks, a clump of 3 and 10 disks (two runs
     /// in lanes, the rest not), with and without local damping of either
-    /// kind, one grain held (no inverse mass) and one gone non-finite.
+    /// kind and a cell's mean field, one grain held (no inverse mass) and
+    /// one gone non-finite.
     #[test]
     fn the_lanes_give_the_bits_of_the_grain_loop() {
         if !crate::lanes::available() {
@@ -385,57 +387,79 @@ mod tests {
                 sin: theta.sin(),
             }
         };
-        for broken in [None, Some(14)] {
-            for alpha in [0.0, 0.7] {
-                for damp_contacts_only in [false, true] {
-                    let k = StepConsts {
-                        dt: 1.37e-3,
-                        gravity: Vec2::new(0.0, -9.81),
-                        alpha,
-                        damp_contacts_only,
-                        affine: None,
-                    };
-                    let run = |in_lanes: bool| {
-                        let mut states: Vec<GrainState> = (0..n).map(state).collect();
-                        if let Some(g) = broken {
-                            states[g].vel.x = Real::INFINITY;
-                        }
-                        let mut kin: Vec<DiskKin> = (0..disks)
-                            .map(|d| DiskKin {
-                                p: Vec2::zeros(),
-                                v: Vec2::zeros(),
-                                w: 0.0,
-                                r: 0.1,
-                                // The largest displacements on lanes.
-                                p0: match d {
-                                    5 => Vec2::new(-50.0, 3.0),
-                                    15 => Vec2::new(40.0, -60.0),
-                                    _ => Vec2::new(0.01 * d as Real, -0.02),
-                                },
-                            })
-                            .collect();
-                        let (bad, worst) = integrate_block::<false>(
-                            0,
-                            &mut states,
-                            &mut kin,
-                            consts,
-                            &offset,
-                            &loads,
-                            0,
-                            k,
-                            Mat2::zeros(),
-                            &mut [],
-                            in_lanes,
+        let field = Mat2::new(0.13, 0.021, -0.037, -0.11);
+        for affine in [None, Some(field)] {
+            for broken in [None, Some(14)] {
+                for alpha in [0.0, 0.7] {
+                    for damp_contacts_only in [false, true] {
+                        let k = StepConsts {
+                            dt: 1.37e-3,
+                            gravity: Vec2::new(0.0, -9.81),
+                            alpha,
+                            damp_contacts_only,
+                            affine,
+                        };
+                        let run = |in_lanes: bool| {
+                            let mut states: Vec<GrainState> = (0..n).map(state).collect();
+                            if let Some(g) = broken {
+                                states[g].vel.x = Real::INFINITY;
+                            }
+                            let mut kin: Vec<DiskKin> = (0..disks)
+                                .map(|d| DiskKin {
+                                    p: Vec2::zeros(),
+                                    v: Vec2::zeros(),
+                                    w: 0.0,
+                                    r: 0.1,
+                                    // The largest displacements on lanes.
+                                    p0: match d {
+                                        5 => Vec2::new(-50.0, 3.0),
+                                        15 => Vec2::new(40.0, -60.0),
+                                        _ => Vec2::new(0.01 * d as Real, -0.02),
+                                    },
+                                })
+                                .collect();
+                            let mut arm = [[0.0; 4]; 1];
+                            let (bad, worst) = match affine {
+                                None => integrate_block::<false>(
+                                    0,
+                                    &mut states,
+                                    &mut kin,
+                                    consts,
+                                    &offset,
+                                    &loads,
+                                    0,
+                                    k,
+                                    Mat2::zeros(),
+                                    &mut [],
+                                    in_lanes,
+                                ),
+                                Some(l) => integrate_block::<true>(
+                                    0,
+                                    &mut states,
+                                    &mut kin,
+                                    consts,
+                                    &offset,
+                                    &loads,
+                                    0,
+                                    k,
+                                    l,
+                                    &mut arm,
+                                    in_lanes,
+                                ),
+                            };
+                            let mut bits = bits_of(bad, worst, &states, &kin);
+                            bits.extend(arm[0].map(Real::to_bits));
+                            bits
+                        };
+                        let lanes = run(true);
+                        assert_eq!(lanes[0], broken.map_or(u32::MAX as u64, |g| g as u64));
+                        assert_eq!(
+                            lanes,
+                            run(false),
+                            "affine {affine:?}, broken {broken:?}, alpha {alpha}, \
+                             contacts only {damp_contacts_only}"
                         );
-                        bits_of(bad, worst, &states, &kin)
-                    };
-                    let lanes = run(true);
-                    assert_eq!(lanes[0], broken.map_or(u32::MAX as u64, |g| g as u64));
-                    assert_eq!(
-                        lanes,
-                        run(false),
-                        "broken {broken:?}, alpha {alpha}, contacts only {damp_contacts_only}"
-                    );
+                    }
                 }
             }
         }

@@ -2,8 +2,8 @@
 //! time, their states, loads and disks' lines loaded whole and transposed
 //! in registers (`crate::lanes`), the leapfrog step lane by lane with the
 //! same operations in the same order as [`super::integrate_block`] takes
-//! for one grain, so the same bits. Used without a cell where the CPU has
-//! AVX-512F (detected at run time).
+//! for one grain, so the same bits; in a periodic cell with its mean
+//! field too. Used where the CPU has AVX-512F (detected at run time).
 
 /// Grains a group of lanes holds.
 #[cfg(target_arch = "x86_64")]
@@ -33,20 +33,23 @@ mod x86 {
 
     /// Steps the eight single-disk grains `g..g + 8` (`states[..8]`),
     /// whose disks are `kin[..8]` with loads `loads[..8]`, as
-    /// [`super::super::integrate_block`] does without a cell; folds their
-    /// squared displacements into `worst` in grain order and returns the
-    /// lanes whose state became non-finite.
+    /// [`super::super::integrate_block`] does (`AFFINE`: with the cell's
+    /// mean field, the velocity gradient `grad`); folds their squared
+    /// displacements into `worst` in grain order and returns the lanes
+    /// whose state became non-finite.
     ///
     /// # Safety
     /// The CPU must have AVX-512F ([`crate::lanes::available`]).
     #[target_feature(enable = "avx512f")]
-    pub(in crate::integrate) unsafe fn step(
+    #[allow(clippy::too_many_arguments)]
+    pub(in crate::integrate) unsafe fn step<const AFFINE: bool>(
         g: usize,
         states: &mut [GrainState],
         kin: &mut [DiskKin],
         loads: &[DiskLoad],
         c: &GrainConsts,
         k: &StepConsts,
+        grad: &Mat2,
         worst: &mut Real,
     ) -> u8 {
         let (states, kin, loads) = (&mut states[..LANES], &mut kin[..LANES], &loads[..LANES]);
@@ -89,21 +92,48 @@ mod x86 {
         vy = add(vy, mul(dt_inv_mass, fy));
         // `dt * inv_inertia * t` is `(dt * inv_inertia) * t`.
         omega = add(omega, mul(mul(dt, inv_inertia), t));
+        let (x0, y0) = (px, py);
         px = add(px, mul(dt, vx));
         py = add(py, mul(dt, vy));
+        // The mean field `L·x` of a vector, as nalgebra takes `Mat2 * Vec2`
+        // (column by column, no fused multiply-add).
+        let field = |x: __m512d, y: __m512d| {
+            let m = |a: f64| _mm512_set1_pd(a);
+            (
+                add(mul(m(grad[(0, 0)]), x), mul(m(grad[(0, 1)]), y)),
+                add(mul(m(grad[(1, 0)]), x), mul(m(grad[(1, 1)]), y)),
+            )
+        };
+        let (mut kvx, mut kvy, mut p0x, mut p0y) = (vx, vy, line[6], line[7]);
+        if AFFINE {
+            let (lx, ly) = field(x0, y0);
+            px = add(px, mul(dt, lx));
+            py = add(py, mul(dt, ly));
+            // The disk carries the mean field at the grain's new centre;
+            // its build position moves with the field.
+            let (lx, ly) = field(px, py);
+            (kvx, kvy) = (add(vx, lx), add(vy, ly));
+            let (lx, ly) = field(p0x, p0y);
+            (p0x, p0y) = (add(p0x, mul(dt, lx)), add(p0y, mul(dt, ly)));
+        }
         theta = add(theta, mul(dt, omega));
         let state_rows = transpose([px, py, vx, vy, theta, omega, cos, sin]);
-        // The disk's centre, velocity and spin; its radius and build
-        // position (fields 5–7) are not written.
-        let kin_rows = transpose([px, py, vx, vy, omega, omega, omega, omega]);
+        // The disk's centre, velocity and spin (and in a cell its build
+        // position); its radius (field 5) is not written.
+        let kin_rows = transpose([px, py, kvx, kvy, omega, omega, p0x, p0y]);
+        let kin_fields = if AFFINE { 0xDF } else { 0x1F };
         for lane in 0..LANES {
             // SAFETY: the eight states and 64-byte aligned kin lines above.
             unsafe {
                 _mm512_storeu_pd(states.as_mut_ptr().add(lane) as *mut f64, state_rows[lane]);
-                _mm512_mask_store_pd(kin.as_mut_ptr().add(lane) as *mut f64, 0x1F, kin_rows[lane]);
+                _mm512_mask_store_pd(
+                    kin.as_mut_ptr().add(lane) as *mut f64,
+                    kin_fields,
+                    kin_rows[lane],
+                );
             }
         }
-        let (dx, dy) = (sub(px, line[6]), sub(py, line[7]));
+        let (dx, dy) = (sub(px, p0x), sub(py, p0y));
         let mut d2 = [0.0; LANES];
         _mm512_storeu_pd(d2.as_mut_ptr(), add(mul(dx, dx), mul(dy, dy)));
         for d in d2 {
