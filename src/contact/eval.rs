@@ -81,7 +81,7 @@ pub(super) fn eval_block<const PERIODIC: bool>(
     if !PERIODIC {
         // Eight pairs at a time in lanes where the CPU has them, the rest
         // in batches.
-        let done = lanes::eval::<false>(pairs, forces, kin, law, &mut sums);
+        let done = lanes::eval::<false, false>(pairs, forces, &[], frame, kin, law, &mut sums);
         for (pairs, forces) in pairs[done..]
             .chunks_mut(BATCH)
             .zip(forces[done..].chunks_mut(BATCH))
@@ -97,17 +97,23 @@ pub(super) fn eval_block<const PERIODIC: bool>(
         .enumerate()
     {
         let images = &images[c * BATCH..c * BATCH + pairs.len()];
-        if images.iter().all(|n| *n == [0, 0]) {
-            // In lanes where the CPU has them, the rest of the batch here.
-            let done = lanes::eval::<true>(pairs, forces, kin, law, &mut sums);
-            let (pairs, forces) = (&mut pairs[done..], &mut forces[done..]);
-            if !pairs.is_empty() {
+        // In lanes where the CPU has them, the rest of the batch here;
+        // every pair through its image if one meets through another cell.
+        let through = images.iter().any(|n| *n != [0, 0]);
+        let done = if through {
+            lanes::eval::<true, true>(pairs, forces, images, frame, kin, law, &mut sums)
+        } else {
+            lanes::eval::<true, false>(pairs, forces, images, frame, kin, law, &mut sums)
+        };
+        let (pairs, forces, images) = (&mut pairs[done..], &mut forces[done..], &images[done..]);
+        if !pairs.is_empty() {
+            if through {
+                gap.fill_periodic(pairs, images, &frame.h, kin);
+                eval_batch::<true, true>(pairs, forces, &gap, kin, law, &frame.l, &mut sums);
+            } else {
                 gap.fill(pairs, kin);
                 eval_batch::<true, false>(pairs, forces, &gap, kin, law, &frame.l, &mut sums);
             }
-        } else {
-            gap.fill_periodic(pairs, images, &frame.h, kin);
-            eval_batch::<true, true>(pairs, forces, &gap, kin, law, &frame.l, &mut sums);
         }
     }
     if PERIODIC && sums.touching > 0 {

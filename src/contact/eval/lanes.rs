@@ -6,36 +6,49 @@
 //! by pair in pair order, as there, one group behind the evaluation so
 //! that a group's long chains overlap the previous group's additions.
 //! Used where the CPU has AVX-512F (detected at run time); in a periodic
-//! cell for the batches whose pairs all meet in the cell itself.
+//! cell too, a batch with a pair that meets through an image taking every
+//! pair's image, as the scalar loop does.
 
 use super::*;
 
 /// Evaluates the pairs eight at a time into `s` where the CPU has
-/// AVX-512F, and with `MOMENTS` sums the periodic cell's moments of their
-/// pairs as met in the cell itself (no image); returns how many it did (a
-/// multiple of eight: the rest, and all of them elsewhere, are the
-/// batches').
+/// AVX-512F; with `MOMENTS` sums the periodic cell's moments of their
+/// pairs, and with `IMAGES` meets each pair through its image (`images`,
+/// parallel to `pairs`, in the cell `frame`) as [`eval_batch`] does.
+/// Returns how many it did (a multiple of eight: the rest, and all of
+/// them elsewhere, are the batches').
 #[inline]
 #[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))]
-pub(super) fn eval<const MOMENTS: bool>(
+pub(super) fn eval<const MOMENTS: bool, const IMAGES: bool>(
     pairs: &mut [Pair],
     forces: &mut [PairForce],
+    images: &[[i8; 2]],
+    frame: &CellFrame,
     kin: &[DiskKin],
     law: &LawParams,
     s: &mut Sums,
 ) -> usize {
     #[cfg(target_arch = "x86_64")]
     if crate::lanes::available() {
+        let cell = Cell { images, frame };
         // SAFETY: the CPU has AVX-512F.
         return unsafe {
             if kin.len() > PREFETCH_DISKS {
-                x86::eval::<MOMENTS, true>(pairs, forces, kin, law, s)
+                x86::eval::<MOMENTS, IMAGES, true>(pairs, forces, cell, kin, law, s)
             } else {
-                x86::eval::<MOMENTS, false>(pairs, forces, kin, law, s)
+                x86::eval::<MOMENTS, IMAGES, false>(pairs, forces, cell, kin, law, s)
             }
         };
     }
     0
+}
+
+/// The images the pairs meet through and the cell they are images in.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+struct Cell<'a> {
+    images: &'a [[i8; 2]],
+    frame: &'a CellFrame,
 }
 
 /// Disks beyond which the lanes prefetch the disk lines of the group
@@ -80,15 +93,16 @@ mod x86 {
     /// # Safety
     /// The CPU must have AVX-512F.
     #[target_feature(enable = "avx512f")]
-    pub(super) unsafe fn eval<const MOMENTS: bool, const PREFETCH: bool>(
+    pub(super) unsafe fn eval<const MOMENTS: bool, const IMAGES: bool, const PREFETCH: bool>(
         pairs: &mut [Pair],
         forces: &mut [PairForce],
+        cell: Cell,
         kin: &[DiskKin],
         law: &LawParams,
         s: &mut Sums,
     ) -> usize {
         let groups = pairs.len() / LANES;
-        let c = Consts::new(law);
+        let c = Consts::new(law, &cell.frame.l);
         // Group `g` is evaluated before group `g − 1`'s loads are added:
         // those additions branch on the irregular runs of pairs in touch,
         // and a mispredicted branch discards only what comes after it, so
@@ -121,7 +135,8 @@ mod x86 {
                         columns(kin.as_ptr(), r.ij.map(|x| x.1)),
                     )
                 };
-                let out = law_lanes(&rec, &a, &b, &c);
+                let shift = IMAGES.then(|| shifts(&cell.images[k0..k0 + LANES], &cell.frame.h));
+                let out = law_lanes(&rec, &a, &b, shift, &c);
                 let forces = &mut forces[k0..k0 + LANES];
                 // SAFETY: the same eight records, and eight 24-byte forces as 24 f64
                 // (repr(C)).
@@ -162,25 +177,42 @@ mod x86 {
         groups * LANES
     }
 
-    /// The law's constants, broadcast.
+    /// The law's constants and the cell's velocity gradient `L`, broadcast.
     struct Consts {
         kn: __m512d,
         mu: __m512d,
         ks_dt: __m512d,
         limit: bool,
+        /// `L` row by row.
+        l: [__m512d; 4],
     }
 
     impl Consts {
         #[target_feature(enable = "avx512f")]
-        fn new(law: &LawParams) -> Consts {
+        fn new(law: &LawParams, l: &Mat2) -> Consts {
             Consts {
                 kn: _mm512_set1_pd(law.kn),
                 mu: _mm512_set1_pd(law.mu),
                 // `ks * dt * vt` is `(ks * dt) * vt`.
                 ks_dt: _mm512_set1_pd(law.ks * law.dt),
                 limit: law.limit,
+                l: [l[(0, 0)], l[(0, 1)], l[(1, 0)], l[(1, 1)]].map(|x| _mm512_set1_pd(x)),
             }
         }
+    }
+
+    /// The lattice shifts `h·n` of eight images, as [`image`] computes
+    /// them, as columns.
+    #[target_feature(enable = "avx512f")]
+    #[inline]
+    fn shifts(images: &[[i8; 2]], h: &Mat2) -> (__m512d, __m512d) {
+        let (mut sx, mut sy) = ([0.0; LANES], [0.0; LANES]);
+        for (l, &n) in images[..LANES].iter().enumerate() {
+            let s = image(h, n);
+            (sx[l], sy[l]) = (s.x, s.y);
+        }
+        // SAFETY: eight f64 each.
+        unsafe { (_mm512_loadu_pd(sx.as_ptr()), _mm512_loadu_pd(sy.as_ptr())) }
     }
 
     /// Eight pairs' records as loaded (two a register), and their dashpots,
@@ -329,16 +361,34 @@ mod x86 {
     }
 
     /// The gap, normal and law of eight pairs, as [`super::Gaps::normals`]
-    /// and [`law::disk_image`] compute them for one.
+    /// and [`law::disk_image`] compute them for one; with `shift`, each
+    /// second disk met at its image shifted by it, moving at `L·shift`
+    /// more (`L·x` formed as nalgebra forms `Mat2 * Vec2`: column by
+    /// column, no fused multiply-add).
     #[target_feature(enable = "avx512f")]
     #[inline]
-    fn law_lanes(p: &Records, a: &Columns, b: &Columns, c: &Consts) -> LawOut {
+    fn law_lanes(
+        p: &Records,
+        a: &Columns,
+        b: &Columns,
+        shift: Option<(__m512d, __m512d)>,
+        c: &Consts,
+    ) -> LawOut {
         use std::arch::x86_64::{
             _mm512_add_pd as add, _mm512_div_pd as div, _mm512_mul_pd as mul, _mm512_sub_pd as sub,
         };
         let zero = _mm512_setzero_pd();
-        let dx = sub(b.px, a.px);
-        let dy = sub(b.py, a.py);
+        let (bx, by, bvx, bvy) = match shift {
+            Some((sx, sy)) => (
+                add(b.px, sx),
+                add(b.py, sy),
+                add(b.vx, add(mul(c.l[0], sx), mul(c.l[1], sy))),
+                add(b.vy, add(mul(c.l[2], sx), mul(c.l[3], sy))),
+            ),
+            None => (b.px, b.py, b.vx, b.vy),
+        };
+        let dx = sub(bx, a.px);
+        let dy = sub(by, a.py);
         let rsum = add(a.r, b.r);
         let dist = _mm512_sqrt_pd(add(mul(dx, dx), mul(dy, dy)));
         let inv = div(_mm512_set1_pd(1.0), dist);
@@ -350,8 +400,8 @@ mod x86 {
         let half_delta = mul(_mm512_set1_pd(0.5), delta);
         let ri = sub(a.r, half_delta);
         let rj = sub(b.r, half_delta);
-        let dvx = sub(b.vx, a.vx);
-        let dvy = sub(b.vy, a.vy);
+        let dvx = sub(bvx, a.vx);
+        let dvy = sub(bvy, a.vy);
         let vn = add(mul(dvx, nx), mul(dvy, ny));
         let vt = sub(
             add(mul(neg(dvx), ny), mul(dvy, nx)),
@@ -412,13 +462,23 @@ mod x86 {
         }
 
         /// How a pass runs: in lanes (prefetching or not) or by the scalar
-        /// loop, with or without the periodic cell's moments.
+        /// loop, with or without the periodic cell's moments, and with
+        /// them, the pairs met in the cell itself or through images.
         #[derive(Clone, Copy, Debug)]
         struct Way {
             lanes: bool,
             prefetch: bool,
             moments: bool,
+            images: bool,
         }
+
+        /// A sheared cell small beside the lattice's pitch (the images
+        /// stay near their disks, so as many pairs touch) and a velocity
+        /// gradient with every entry set.
+        const FRAME: CellFrame = CellFrame {
+            h: Mat2::new(0.01, 0.002, -0.003, 0.015),
+            l: Mat2::new(0.13, 0.021, -0.037, -0.11),
+        };
 
         /// The pairs' histories, forces and overlaps, the loads, the chunks'
         /// moments, the boundary and the deep flag after one pass, with the
@@ -441,24 +501,54 @@ mod x86 {
                 sum: [0.0; 6],
                 touching: 0,
             };
+            // Every image of the nine next to the cell, and the cell itself.
+            let images: Vec<[i8; 2]> = (0..pairs.len())
+                .map(|k| [(k % 3) as i8 - 1, (k / 3 % 3) as i8 - 1])
+                .collect();
             let (p, f) = (&mut pairs[..], &mut forces[..]);
+            let cell = Cell {
+                images: &images,
+                frame: &FRAME,
+            };
             // SAFETY: called only where the CPU has AVX-512F.
-            let done = match (way.lanes, way.moments, way.prefetch) {
-                (false, ..) => 0,
-                (true, false, false) => unsafe { eval::<false, false>(p, f, &kin, law, &mut s) },
-                (true, false, true) => unsafe { eval::<false, true>(p, f, &kin, law, &mut s) },
-                (true, true, false) => unsafe { eval::<true, false>(p, f, &kin, law, &mut s) },
-                (true, true, true) => unsafe { eval::<true, true>(p, f, &kin, law, &mut s) },
+            let done = unsafe {
+                match (way.lanes, way.moments, way.images, way.prefetch) {
+                    (false, ..) => 0,
+                    (true, false, _, false) => {
+                        eval::<false, false, false>(p, f, cell, &kin, law, &mut s)
+                    }
+                    (true, false, _, true) => {
+                        eval::<false, false, true>(p, f, cell, &kin, law, &mut s)
+                    }
+                    (true, true, false, false) => {
+                        eval::<true, false, false>(p, f, cell, &kin, law, &mut s)
+                    }
+                    (true, true, false, true) => {
+                        eval::<true, false, true>(p, f, cell, &kin, law, &mut s)
+                    }
+                    (true, true, true, false) => {
+                        eval::<true, true, false>(p, f, cell, &kin, law, &mut s)
+                    }
+                    (true, true, true, true) => {
+                        eval::<true, true, true>(p, f, cell, &kin, law, &mut s)
+                    }
+                }
             };
             let mut gap = Gaps::default();
-            for (p, f) in pairs[done..]
+            for (k, (p, f)) in pairs[done..]
                 .chunks_mut(BATCH)
                 .zip(forces[done..].chunks_mut(BATCH))
+                .enumerate()
             {
-                gap.fill(p, &kin);
-                if way.moments {
+                if way.images {
+                    let images = &images[done + k * BATCH..];
+                    gap.fill_periodic(p, &images[..p.len()], &FRAME.h, &kin);
+                    eval_batch::<true, true>(p, f, &gap, &kin, law, &FRAME.l, &mut s);
+                } else if way.moments {
+                    gap.fill(p, &kin);
                     eval_batch::<true, false>(p, f, &gap, &kin, law, &NO_CELL.l, &mut s);
                 } else {
+                    gap.fill(p, &kin);
                     eval_batch::<false, false>(p, f, &gap, &kin, law, &NO_CELL.l, &mut s);
                 }
             }
@@ -512,12 +602,15 @@ mod x86 {
                         limit,
                     };
                     let ways = [(kin.len(), false), (70, false), (kin.len(), true)];
-                    let ways = ways.into_iter().flat_map(|w| [(w, false), (w, true)]);
-                    for ((d1, prefetch), moments) in ways {
+                    let ways = ways
+                        .into_iter()
+                        .flat_map(|w| [(w, false, false), (w, true, false), (w, true, true)]);
+                    for ((d1, prefetch), moments, images) in ways {
                         let lanes = Way {
                             lanes: true,
                             prefetch,
                             moments,
+                            images,
                         };
                         let (bits, boundary, deep) = pass(lanes, &law, d1);
                         assert!(deep, "some overlap deeper than its limit");
