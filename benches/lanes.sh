@@ -16,6 +16,11 @@
 # (neither lanes chosen: the step as before them), then ROUNDS rounds, the
 # variants in turn each round,
 # of `grainlab bench --packing P --steps STEPS --json` on each packing.
+# benches/lanes/moment_terms.patch (a periodic cell's six moment terms of
+# each pair formed in the lanes, not pair by pair; tried and not kept)
+# changes only the cell, which this script does not time: build it with
+# patched_build (benches/patched_build.sh) and time it with GRAINLAB= in
+# benches/periodic_speed.sh.
 # Prints each variant's medians and minima (ns per particle-step: whole
 # step, contact loop, integrator). All give the same bits
 # (benches/same_outputs.sh; the lanes' unit tests).
