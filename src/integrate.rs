@@ -106,14 +106,19 @@ pub fn integrate_grains(
     k: StepConsts,
     arm_moment: &mut [[Real; 4]],
 ) -> (u32, Real) {
+    let in_lanes = crate::lanes::available();
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, checked just above.
         return unsafe {
-            integrate_avx2(first, states, kin, c, offset, loads, d_base, k, arm_moment)
+            integrate_avx2(
+                first, states, kin, c, offset, loads, d_base, k, arm_moment, in_lanes,
+            )
         };
     }
-    integrate_any(first, states, kin, c, offset, loads, d_base, k, arm_moment)
+    integrate_any(
+        first, states, kin, c, offset, loads, d_base, k, arm_moment, in_lanes,
+    )
 }
 
 /// [`integrate_grains`] compiled with AVX2: the same operations in the
@@ -131,11 +136,15 @@ fn integrate_avx2(
     d_base: usize,
     k: StepConsts,
     arm_moment: &mut [[Real; 4]],
+    in_lanes: bool,
 ) -> (u32, Real) {
-    integrate_any(first, states, kin, c, offset, loads, d_base, k, arm_moment)
+    integrate_any(
+        first, states, kin, c, offset, loads, d_base, k, arm_moment, in_lanes,
+    )
 }
 
-/// [`integrate_grains`] for any CPU (inlined into the AVX2 variant).
+/// [`integrate_grains`] for any CPU (inlined into the AVX2 variant);
+/// `in_lanes`: runs of eight single-disk grains in AVX-512 lanes.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn integrate_any(
@@ -148,8 +157,8 @@ fn integrate_any(
     d_base: usize,
     k: StepConsts,
     arm_moment: &mut [[Real; 4]],
+    in_lanes: bool,
 ) -> (u32, Real) {
-    let in_lanes = crate::lanes::available();
     match k.affine {
         None => integrate_block::<false>(
             first,
@@ -314,6 +323,33 @@ pub fn place(kd: &mut DiskKin, s: &GrainState, off: Vec2) {
 mod tests {
     use super::*;
 
+    /// One step of `states` and `kin` from grain 0 by [`integrate_any`]
+    /// (by [`integrate_avx2`] when `avx2`: the CPU must have AVX2), in
+    /// lanes when `in_lanes`: the bits of what it returns and writes and of
+    /// the arm moments.
+    #[allow(clippy::too_many_arguments)]
+    fn step_bits(
+        avx2: bool,
+        in_lanes: bool,
+        states: &mut [GrainState],
+        kin: &mut [DiskKin],
+        c: GrainConsts,
+        offset: &[Vec2],
+        loads: &[DiskLoad],
+        k: StepConsts,
+    ) -> Vec<u64> {
+        let mut arm = [[0.0; 4]; 1];
+        let (bad, worst) = if avx2 {
+            // SAFETY: the caller's CPU has AVX2.
+            unsafe { integrate_avx2(0, states, kin, c, offset, loads, 0, k, &mut arm, in_lanes) }
+        } else {
+            integrate_any(0, states, kin, c, offset, loads, 0, k, &mut arm, in_lanes)
+        };
+        let mut bits = bits_of(bad, worst, states, kin);
+        bits.extend(arm[0].map(Real::to_bits));
+        bits
+    }
+
     /// The bits of what the integrator returns and writes.
     fn bits_of(bad: u32, worst: Real, states: &[GrainState], kin: &[DiskKin]) -> Vec<u64> {
         let mut bits = vec![bad as u64, worst.to_bits()];
@@ -418,38 +454,8 @@ mod tests {
                                     },
                                 })
                                 .collect();
-                            let mut arm = [[0.0; 4]; 1];
-                            let (bad, worst) = match affine {
-                                None => integrate_block::<false>(
-                                    0,
-                                    &mut states,
-                                    &mut kin,
-                                    consts,
-                                    &offset,
-                                    &loads,
-                                    0,
-                                    k,
-                                    Mat2::zeros(),
-                                    &mut [],
-                                    in_lanes,
-                                ),
-                                Some(l) => integrate_block::<true>(
-                                    0,
-                                    &mut states,
-                                    &mut kin,
-                                    consts,
-                                    &offset,
-                                    &loads,
-                                    0,
-                                    k,
-                                    l,
-                                    &mut arm,
-                                    in_lanes,
-                                ),
-                            };
-                            let mut bits = bits_of(bad, worst, &states, &kin);
-                            bits.extend(arm[0].map(Real::to_bits));
-                            bits
+                            let (s, d) = (&mut states, &mut kin);
+                            step_bits(false, in_lanes, s, d, consts, &offset, &loads, k)
                         };
                         let lanes = run(true);
                         assert_eq!(lanes[0], broken.map_or(u32::MAX as u64, |g| g as u64));
@@ -537,38 +543,17 @@ mod tests {
                             };
                             6
                         ];
-                        let mut arm = [[0.0; 4]; 1];
-                        let (bad, worst) = if avx2 {
-                            // SAFETY: the CPU has AVX2, checked above.
-                            unsafe {
-                                integrate_avx2(
-                                    0,
-                                    &mut states,
-                                    &mut kin,
-                                    consts,
-                                    &offset,
-                                    &loads,
-                                    0,
-                                    k,
-                                    &mut arm,
-                                )
-                            }
-                        } else {
-                            integrate_any(
-                                0,
-                                &mut states,
-                                &mut kin,
-                                consts,
-                                &offset,
-                                &loads,
-                                0,
-                                k,
-                                &mut arm,
-                            )
-                        };
-                        let mut bits = bits_of(bad, worst, &states, &kin);
-                        bits.extend(arm[0].map(Real::to_bits));
-                        bits
+                        // The CPU has AVX2, checked above.
+                        step_bits(
+                            avx2,
+                            false,
+                            &mut states,
+                            &mut kin,
+                            consts,
+                            &offset,
+                            &loads,
+                            k,
+                        )
                     };
                     assert_eq!(
                         run(true),
