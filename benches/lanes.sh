@@ -12,7 +12,9 @@
 # benches/lanes/tiles.patch (a serial walled step past 32,768 grains in
 # tiles of 2,048 grains, each tile's contacts then its integration, so a
 # tile's disks are still in L2 when they are moved; tried and not kept,
-# docs/performance.md) and with benches/lanes/scalar.patch
+# docs/performance.md), with benches/lanes/scatter_all.patch (every
+# lane's loads added, zero where apart, instead of branching on the lanes
+# in touch; tried and not kept) and with benches/lanes/scalar.patch
 # (neither lanes chosen: the step as before them), then ROUNDS rounds, the
 # variants in turn each round,
 # of `grainlab bench --packing P --steps STEPS --json` on each packing.
@@ -33,6 +35,6 @@ bench_args lanes.sh 5 "$@"
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/benches/packings/settled_100000.csv" "$here/presets/packings/settled_clump_2000.csv")
 grep -q avx512f /proc/cpuinfo || echo "lanes.sh: this CPU has no AVX-512F; every variant runs the scalar loop" >&2
 base=$here/target/bench/lanes
-variants=${VARIANTS:-"head not_ahead two_behind no_prefetch prefetch_always integrator_scalar tiles scalar"}
+variants=${VARIANTS:-"head not_ahead two_behind no_prefetch prefetch_always integrator_scalar tiles scatter_all scalar"}
 patch_variants "$base" "$here/benches/lanes" $variants
 variant_tables "$base" "$rounds" "$steps" "$variants" "${packings[@]}"
