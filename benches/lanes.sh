@@ -22,7 +22,8 @@
 # each pair formed in the lanes, not pair by pair; tried and not kept)
 # changes only the cell, which this script does not time: build it with
 # patched_build (benches/patched_build.sh) and time it with GRAINLAB= in
-# benches/periodic_speed.sh.
+# benches/periodic_speed.sh. benches/lanes/count_image_batches.patch is
+# not a variant either: it counts a cell's batches with an image.
 # Prints each variant's medians and minima (ns per particle-step: whole
 # step, contact loop, integrator). All give the same bits
 # (benches/same_outputs.sh; the lanes' unit tests).

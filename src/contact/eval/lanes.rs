@@ -30,7 +30,7 @@ pub(super) fn eval<const MOMENTS: bool, const IMAGES: bool>(
 ) -> usize {
     #[cfg(target_arch = "x86_64")]
     if crate::lanes::available() {
-        let cell = Cell { images, frame };
+        let cell = Images { images, frame };
         // SAFETY: the CPU has AVX-512F.
         return unsafe {
             if kin.len() > PREFETCH_DISKS {
@@ -46,7 +46,7 @@ pub(super) fn eval<const MOMENTS: bool, const IMAGES: bool>(
 /// The images the pairs meet through and the cell they are images in.
 #[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy)]
-struct Cell<'a> {
+struct Images<'a> {
     images: &'a [[i8; 2]],
     frame: &'a CellFrame,
 }
@@ -96,7 +96,7 @@ mod x86 {
     pub(super) unsafe fn eval<const MOMENTS: bool, const IMAGES: bool, const PREFETCH: bool>(
         pairs: &mut [Pair],
         forces: &mut [PairForce],
-        cell: Cell,
+        cell: Images,
         kin: &[DiskKin],
         law: &LawParams,
         s: &mut Sums,
@@ -506,7 +506,7 @@ mod x86 {
                 .map(|k| [(k % 3) as i8 - 1, (k / 3 % 3) as i8 - 1])
                 .collect();
             let (p, f) = (&mut pairs[..], &mut forces[..]);
-            let cell = Cell {
+            let cell = Images {
                 images: &images,
                 frame: &FRAME,
             };
