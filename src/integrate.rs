@@ -20,6 +20,8 @@ pub struct GrainConsts<'a> {
     pub inv_inertia: &'a [Real],
     /// Member disk ranges.
     pub disk_start: &'a [u32],
+    /// Owning grain of each disk (global indices).
+    pub grain: &'a [u32],
 }
 
 /// The per-step constants of the integrator.
@@ -202,9 +204,20 @@ fn integrate_block<const AFFINE: bool>(
     let mut worst: Real = 0.0;
     arm_moment.fill([0.0; 4]);
     let c0 = first / STRESS_CHUNK;
+    // In lanes, the disks of a run of clumps are placed eight at a time,
+    // `PLACE_BEHIND` disks behind the last clump stepped:
+    // `pending..placed_to` are stepped clumps' disks not yet placed
+    // (global indices).
+    let (mut pending, mut placed_to) = (0, 0);
     let mut o = 0;
     while o < states.len() {
         let g = first + o;
+        let (d0, d1) = (c.disk_start[g] as usize, c.disk_start[g + 1] as usize);
+        if pending < placed_to && d1 - d0 == 1 {
+            let run = pending..placed_to;
+            worst = place_run::<AFFINE>(first, states, kin, &c, offset, d_base, &k, &l, run, worst);
+            pending = placed_to;
+        }
         #[cfg(target_arch = "x86_64")]
         if in_lanes
             && o + lanes::LANES <= states.len()
@@ -232,7 +245,6 @@ fn integrate_block<const AFFINE: bool>(
         }
         let s = &mut states[o];
         o += 1;
-        let (d0, d1) = (c.disk_start[g] as usize, c.disk_start[g + 1] as usize);
         if AFFINE && d1 - d0 > 1 {
             let m = &mut arm_moment[g / STRESS_CHUNK - c0];
             for d in d0..d1 {
@@ -279,14 +291,18 @@ fn integrate_block<const AFFINE: bool>(
             if s.omega != 0.0 {
                 (s.sin, s.cos) = s.theta.sin_cos();
             }
-            for d in d0..d1 {
-                let kd = &mut kin[d - d_base];
-                place(kd, s, offset[d]);
-                if AFFINE {
-                    kd.v += l * s.pos;
-                    kd.p0 += k.dt * (l * kd.p0);
+            if in_lanes {
+                if pending == placed_to {
+                    pending = d0;
                 }
-                worst = larger(worst, (kd.p - kd.p0).norm_squared());
+                placed_to = d1;
+            } else {
+                for d in d0..d1 {
+                    worst = larger(
+                        worst,
+                        place_disk::<AFFINE>(&mut kin[d - d_base], s, offset[d], &k, &l),
+                    );
+                }
             }
         }
         if !(s.pos.x + s.pos.y + s.vel.x + s.vel.y + s.omega + s.theta).is_finite()
@@ -294,8 +310,84 @@ fn integrate_block<const AFFINE: bool>(
         {
             bad = g as u32;
         }
+        #[cfg(target_arch = "x86_64")]
+        while placed_to - pending >= lanes::LANES + PLACE_BEHIND {
+            let d = pending - d_base;
+            // SAFETY: `in_lanes` (set only where the CPU has AVX-512F).
+            worst = unsafe {
+                lanes::place::<AFFINE>(
+                    first,
+                    states,
+                    &c.grain[pending..],
+                    &mut kin[d..],
+                    &offset[pending..],
+                    &k,
+                    &l,
+                    worst,
+                )
+            };
+            pending += lanes::LANES;
+        }
     }
+    let run = pending..placed_to;
+    worst = place_run::<AFFINE>(first, states, kin, &c, offset, d_base, &k, &l, run, worst);
     (bad, worst)
+}
+
+/// How many disks behind the last clump stepped its run's disks are
+/// placed in lanes. The lanes read each grain's state as one 64-byte load;
+/// just after the grain's step its state is still in narrower stores on
+/// their way to the cache, which such a load must wait out (no store
+/// forwarding from several stores): placed right behind the step, the
+/// lanes gain nothing over the disk-by-disk placement
+/// (`VARIANTS="head place_right_behind integrator_scalar" benches/lanes.sh
+/// 5 4000 presets/packings/settled_clump_2000.csv`, docs/performance.md).
+const PLACE_BEHIND: usize = 24;
+
+/// Places the disks `run` (global indices) on their stepped grains, one by
+/// one; returns `worst` with their squared displacements folded in.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn place_run<const AFFINE: bool>(
+    first: usize,
+    states: &[GrainState],
+    kin: &mut [DiskKin],
+    c: &GrainConsts,
+    offset: &[Vec2],
+    d_base: usize,
+    k: &StepConsts,
+    l: &Mat2,
+    run: std::ops::Range<usize>,
+    mut worst: Real,
+) -> Real {
+    for d in run {
+        let s = &states[c.grain[d] as usize - first];
+        worst = larger(
+            worst,
+            place_disk::<AFFINE>(&mut kin[d - d_base], s, offset[d], k, l),
+        );
+    }
+    worst
+}
+
+/// Puts a clump's disk at its place on its stepped grain `s` (in a cell
+/// with the mean field `l`, which its velocity carries and its build
+/// position moves with); returns its squared displacement since the
+/// neighbour build.
+#[inline(always)]
+fn place_disk<const AFFINE: bool>(
+    kd: &mut DiskKin,
+    s: &GrainState,
+    off: Vec2,
+    k: &StepConsts,
+    l: &Mat2,
+) -> Real {
+    place(kd, s, off);
+    if AFFINE {
+        kd.v += l * s.pos;
+        kd.p0 += k.dt * (l * kd.p0);
+    }
+    (kd.p - kd.p0).norm_squared()
 }
 
 /// The larger of `a` and `b`, `a` when `b` is NaN (a non-finite grain is
@@ -367,12 +459,14 @@ mod tests {
         bits
     }
 
-    /// Runs of eight single-disk grains in lanes give the bits of the
-    /// grain-by-grain loop: states, disks, the displacement and the first
-    /// non-finite grain, on 9 disks, a clump of 3 and 10 disks (two runs
-    /// in lanes, the rest not), with and without local damping of either
-    /// kind and a cell's mean field, one grain held (no inverse mass) and
-    /// one gone non-finite.
+    /// Runs of eight single-disk grains in lanes, and clumps' disks placed
+    /// eight at a time, give the bits of the grain-by-grain loop: states,
+    /// disks, the displacement and the first non-finite grain, on 9 disks,
+    /// clumps of 3, 2, 4 and 5 disks (one group of their disks in lanes,
+    /// six not), 10 disks (a run in lanes, two not), a clump of 9 (one
+    /// group, one disk not) and a disk, with and without local damping of
+    /// either kind and a cell's mean field, one grain held (no inverse
+    /// mass) and one, a disk or a clump, gone non-finite.
     #[test]
     fn the_lanes_give_the_bits_of_the_grain_loop() {
         if !crate::lanes::available() {
@@ -380,15 +474,18 @@ mod tests {
             return;
         }
         let mut disk_start: Vec<u32> = (0..=9).collect();
-        disk_start.extend((12..=22).collect::<Vec<u32>>());
+        disk_start.extend([12, 14, 18, 23]);
+        disk_start.extend(24..=33);
+        disk_start.extend([42, 43]);
         let n = disk_start.len() - 1;
         let disks = *disk_start.last().unwrap() as usize;
+        let grain: Vec<u32> = (0..n)
+            .flat_map(|g| vec![g as u32; (disk_start[g + 1] - disk_start[g]) as usize])
+            .collect();
         let offset: Vec<Vec2> = (0..disks)
-            .map(|d| match d {
-                9 => Vec2::new(0.3, 0.1),
-                10 => Vec2::new(-0.2, 0.25),
-                11 => Vec2::new(-0.1, -0.35),
-                _ => Vec2::zeros(),
+            .map(|d| {
+                let d = d as Real;
+                Vec2::new(0.3 * (0.9 * d).sin(), 0.25 * (1.7 * d).cos())
             })
             .collect();
         let loads: Vec<DiskLoad> = (0..disks)
@@ -406,6 +503,7 @@ mod tests {
             inv_mass: &inv_mass,
             inv_inertia: &inv_inertia,
             disk_start: &disk_start,
+            grain: &grain,
         };
         let state = |g: usize| {
             let theta = 0.3 * g as Real;
@@ -425,7 +523,7 @@ mod tests {
         };
         let field = Mat2::new(0.13, 0.021, -0.037, -0.11);
         for affine in [None, Some(field)] {
-            for broken in [None, Some(14)] {
+            for broken in [None, Some(14), Some(11)] {
                 for alpha in [0.0, 0.7] {
                     for damp_contacts_only in [false, true] {
                         let k = StepConsts {
@@ -485,6 +583,7 @@ mod tests {
             return;
         }
         let disk_start = [0u32, 1, 4, 6];
+        let grain = [0u32, 1, 1, 1, 2, 2];
         let offset: Vec<Vec2> = [
             (0.0, 0.0),
             (0.3, 0.1),
@@ -509,6 +608,7 @@ mod tests {
             inv_mass: &inv_mass,
             inv_inertia: &inv_inertia,
             disk_start: &disk_start,
+            grain: &grain,
         };
         let state = |g: usize| {
             let theta = 0.3 * g as Real;

@@ -2,22 +2,24 @@
 //! time, their states, loads and disks' lines loaded whole and transposed
 //! in registers (`crate::lanes`), the leapfrog step lane by lane with the
 //! same operations in the same order as [`super::integrate_block`] takes
-//! for one grain, so the same bits; in a periodic cell with its mean
-//! field too. Used where the CPU has AVX-512F (detected at run time).
+//! for one grain, so the same bits; and clumps' disks placed on their
+//! stepped grains eight at a time, as [`super::place_disk`] places one.
+//! In a periodic cell with its mean field too. Used where the CPU has
+//! AVX-512F (detected at run time).
 
 /// Grains a group of lanes holds.
 #[cfg(target_arch = "x86_64")]
 pub(super) const LANES: usize = 8;
 
 #[cfg(target_arch = "x86_64")]
-pub(super) use x86::step;
+pub(super) use x86::{place, step};
 
 /// The lanes on x86-64: AVX-512F intrinsics.
 #[cfg(target_arch = "x86_64")]
 mod x86 {
     use super::super::*;
     use super::LANES;
-    use crate::lanes::{abs, permute2, rows, transpose};
+    use crate::lanes::{abs, neg, permute2, rows, transpose};
     use std::arch::x86_64::{_mm512_add_pd as add, _mm512_mul_pd as mul, _mm512_sub_pd as sub, *};
 
     // The layouts the lanes read and write as f64 (`repr(C)`).
@@ -141,6 +143,82 @@ mod x86 {
         }
         let sum = add(add(add(add(add(px, py), vx), vy), omega), theta);
         !_mm512_cmp_pd_mask::<_CMP_LT_OQ>(abs(sum), _mm512_set1_pd(Real::INFINITY))
+    }
+
+    /// Places the eight disks `kin[..8]` (offsets `offset[..8]`, owning
+    /// grains `grain[..8]`, global indices) on their grains' stepped
+    /// states (`states` starts at grain `first`) as
+    /// [`super::super::place_disk`] does; returns `worst` with their
+    /// squared displacements folded in (the largest, whatever the order).
+    ///
+    /// # Safety
+    /// The CPU must have AVX-512F ([`crate::lanes::available`]).
+    #[target_feature(enable = "avx512f")]
+    #[allow(clippy::too_many_arguments)]
+    pub(in crate::integrate) unsafe fn place<const AFFINE: bool>(
+        first: usize,
+        states: &[GrainState],
+        grain: &[u32],
+        kin: &mut [DiskKin],
+        offset: &[Vec2],
+        k: &StepConsts,
+        grad: &Mat2,
+        worst: Real,
+    ) -> Real {
+        let (grain, kin, offset) = (&grain[..LANES], &mut kin[..LANES], &offset[..LANES]);
+        let state: [&GrainState; LANES] =
+            std::array::from_fn(|lane| &states[grain[lane] as usize - first]);
+        // SAFETY: eight 64-byte states and kin lines and sixteen f64 of
+        // offsets (the slices above), read as f64 (repr(C)).
+        let (s, line, o) = unsafe {
+            let o = offset.as_ptr() as *const f64;
+            (
+                transpose(std::array::from_fn(|lane| {
+                    _mm512_loadu_pd(state[lane] as *const GrainState as *const f64)
+                })),
+                transpose(rows(kin.as_ptr() as *const f64)),
+                [_mm512_loadu_pd(o), _mm512_loadu_pd(o.add(8))],
+            )
+        };
+        let [px, py, vx, vy, _, omega, cos, sin] = s;
+        let (ox, oy) = permute2(
+            o[0],
+            o[1],
+            [0, 2, 4, 6, 8, 10, 12, 14],
+            [1, 3, 5, 7, 9, 11, 13, 15],
+        );
+        // `rotate`, then `spin_velocity`'s `(−ω·a_y, ω·a_x)`.
+        let ax = sub(mul(cos, ox), mul(sin, oy));
+        let ay = add(mul(sin, ox), mul(cos, oy));
+        let (qx, qy) = (add(px, ax), add(py, ay));
+        let (mut kvx, mut kvy) = (add(vx, mul(neg(omega), ay)), add(vy, mul(omega, ax)));
+        let (mut p0x, mut p0y) = (line[6], line[7]);
+        if AFFINE {
+            let m = |a: f64| _mm512_set1_pd(a);
+            let field = |x: __m512d, y: __m512d| {
+                (
+                    add(mul(m(grad[(0, 0)]), x), mul(m(grad[(0, 1)]), y)),
+                    add(mul(m(grad[(1, 0)]), x), mul(m(grad[(1, 1)]), y)),
+                )
+            };
+            let (lx, ly) = field(px, py);
+            (kvx, kvy) = (add(kvx, lx), add(kvy, ly));
+            let dt = m(k.dt);
+            let (lx, ly) = field(p0x, p0y);
+            (p0x, p0y) = (add(p0x, mul(dt, lx)), add(p0y, mul(dt, ly)));
+        }
+        let kin_rows = transpose([qx, qy, kvx, kvy, omega, omega, p0x, p0y]);
+        let kin_fields = if AFFINE { 0xDF } else { 0x1F };
+        for (lane, row) in kin_rows.into_iter().enumerate() {
+            // SAFETY: the eight 64-byte aligned kin lines above.
+            unsafe {
+                _mm512_mask_store_pd(kin.as_mut_ptr().add(lane) as *mut f64, kin_fields, row);
+            }
+        }
+        let (dx, dy) = (sub(qx, p0x), sub(qy, p0y));
+        let mut d2 = [0.0; LANES];
+        _mm512_storeu_pd(d2.as_mut_ptr(), add(mul(dx, dx), mul(dy, dy)));
+        d2.into_iter().fold(worst, larger)
     }
 
     /// The force, then the torque, of eight 24-byte loads at `p`.

@@ -389,6 +389,7 @@ impl Simulation {
                 inv_mass: &self.state.grains.inv_mass,
                 inv_inertia: &self.state.grains.inv_inertia,
                 disk_start: &self.state.grains.disk_start,
+                grain: &self.state.disks.grain,
             },
             step: StepConsts {
                 dt: self.state.dt,
