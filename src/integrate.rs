@@ -313,7 +313,8 @@ fn integrate_block<const AFFINE: bool>(
         #[cfg(target_arch = "x86_64")]
         while placed_to - pending >= lanes::LANES + PLACE_BEHIND {
             let d = pending - d_base;
-            // SAFETY: `in_lanes` (set only where the CPU has AVX-512F).
+            // SAFETY: only `in_lanes`, set where the CPU has AVX-512F,
+            // moves `placed_to`.
             worst = unsafe {
                 lanes::place::<AFFINE>(
                     first,
@@ -341,7 +342,7 @@ fn integrate_block<const AFFINE: bool>(
 /// forwarding from several stores): placed right behind the step, the
 /// lanes gain nothing over the disk-by-disk placement
 /// (`VARIANTS="head place_right_behind integrator_scalar" benches/lanes.sh
-/// 5 4000 presets/packings/settled_clump_2000.csv`, docs/performance.md).
+/// 15 4000 presets/packings/settled_clump_2000.csv`, docs/performance.md).
 const PLACE_BEHIND: usize = 24;
 
 /// Places the disks `run` (global indices) on their stepped grains, one by
@@ -462,21 +463,29 @@ mod tests {
     /// Runs of eight single-disk grains in lanes, and clumps' disks placed
     /// eight at a time, give the bits of the grain-by-grain loop: states,
     /// disks, the displacement and the first non-finite grain, on 9 disks,
-    /// clumps of 3, 2, 4 and 5 disks (one group of their disks in lanes,
-    /// six not), 10 disks (a run in lanes, two not), a clump of 9 (one
-    /// group, one disk not) and a disk, with and without local damping of
-    /// either kind and a cell's mean field, one grain held (no inverse
-    /// mass) and one, a disk or a clump, gone non-finite.
+    /// a run of 14 clumps (four groups of their disks in lanes, the rest
+    /// not), 10 disks (a run in lanes, two not), a clump of 9 and a disk,
+    /// with and without local damping of either kind and a cell's mean
+    /// field, one grain held (no inverse mass) and one, a disk or a clump
+    /// placed in lanes, gone non-finite.
     #[test]
     fn the_lanes_give_the_bits_of_the_grain_loop() {
         if !crate::lanes::available() {
             eprintln!("no AVX-512F on this CPU: the lanes are not used, nothing to compare");
             return;
         }
+        // Disks 0–8; a run of 14 clumps, disks 9–67, whose first 32 disks
+        // are placed in lanes (`PLACE_BEHIND` disks behind their grains'
+        // step: four groups) and the rest one by one; disks; a clump of
+        // 9, one by one; a disk.
         let mut disk_start: Vec<u32> = (0..=9).collect();
-        disk_start.extend([12, 14, 18, 23]);
-        disk_start.extend(24..=33);
-        disk_start.extend([42, 43]);
+        for size in [3, 2, 4, 5, 3, 6, 4, 5, 2, 7, 5, 4, 3, 6] {
+            disk_start.push(disk_start.last().unwrap() + size);
+        }
+        let end = *disk_start.last().unwrap();
+        disk_start.extend(end + 1..=end + 10);
+        let end = *disk_start.last().unwrap();
+        disk_start.extend([end + 9, end + 10]);
         let n = disk_start.len() - 1;
         let disks = *disk_start.last().unwrap() as usize;
         let grain: Vec<u32> = (0..n)
@@ -523,7 +532,7 @@ mod tests {
         };
         let field = Mat2::new(0.13, 0.021, -0.037, -0.11);
         for affine in [None, Some(field)] {
-            for broken in [None, Some(14), Some(11)] {
+            for broken in [None, Some(25), Some(11)] {
                 for alpha in [0.0, 0.7] {
                     for damp_contacts_only in [false, true] {
                         let k = StepConsts {
