@@ -54,8 +54,10 @@ pub struct BenchReport {
     pub rebuilds: u64,
     /// Heap bytes held by the simulation per disk.
     pub heap_bytes_per_disk: f64,
-    /// Candidate pairs in the Verlet list.
+    /// Candidate pairs in the Verlet list, at the end.
     pub candidate_pairs: usize,
+    /// Of those, the pairs evaluated (not dormant: `contact::dormant`).
+    pub evaluated_pairs: usize,
     /// Nanoseconds per disk-step spent in each phase of the step.
     pub phase_ns_per_particle_step: PhaseNs,
     /// On several threads: each parallel block's start after its phase
@@ -275,7 +277,8 @@ impl Timed {
             grains,
             rebuilds: sim.rebuilds() - self.rebuilds0,
             heap_bytes_per_disk: sim.heap_bytes() as f64 / disks as f64,
-            candidate_pairs: sim.contacts().pairs.len(),
+            candidate_pairs: sim.contacts().candidate_pairs(),
+            evaluated_pairs: sim.contacts().pairs.len(),
             phase_ns_per_particle_step: PhaseNs {
                 update_neighbors: phase(t1.update_neighbors, t0.update_neighbors),
                 compute_contacts: phase(t1.compute_contacts, t0.compute_contacts),

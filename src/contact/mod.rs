@@ -3,6 +3,7 @@
 //! current step, and per-disk index lists that let each grain gather its
 //! forces in a fixed order, so any thread count gives the same bits.
 
+mod dormant;
 mod eval;
 pub mod law;
 
@@ -119,6 +120,14 @@ pub struct Contacts {
     pub images: Vec<[i8; 2]>,
     /// Forces of the current step, one per pair.
     pub forces: Vec<PairForce>,
+    /// Candidate pairs too far apart at the neighbour build to touch yet
+    /// (`dormant`), sorted by pair key, not evaluated; their gaps then, and
+    /// the smallest of those: see [`Contacts::sleep_far`].
+    dormant: Vec<Pair>,
+    dormant_gap: Vec<Real>,
+    next_wake: Real,
+    /// The gap beyond a pair's reach that makes it dormant (m).
+    wake_margin: Real,
     /// Per disk `d`, `disk_pairs[disk_pair_start[d]..disk_pair_start[d+1]]`
     /// lists `pair << 1 | side` (side 1 when `d` is the pair's `j`), in
     /// increasing pair order.
@@ -179,7 +188,15 @@ impl Contacts {
         std::mem::swap(&mut self.pairs, fresh);
         self.forces.clear();
         self.forces.resize(self.pairs.len(), PairForce::default());
+        self.dormant.clear();
+        self.dormant_gap.clear();
+        self.next_wake = Real::INFINITY;
+        self.index_pairs(n_disks);
+    }
 
+    /// Rebuilds the per-disk index lists of the pairs (and zeroes the
+    /// loads) for `n_disks` disks.
+    fn index_pairs(&mut self, n_disks: usize) {
         // Counting sort of pair ends per disk; pairs are visited in order, so
         // each disk's list is in increasing pair order.
         self.disk_pair_start.clear();
@@ -461,5 +478,7 @@ impl Contacts {
             + self.loads.capacity() * size_of::<DiskLoad>()
             + self.cursor.capacity() * 4
             + self.images.capacity() * 2
+            + self.dormant.capacity() * size_of::<Pair>()
+            + self.dormant_gap.capacity() * size_of::<Real>()
     }
 }

@@ -99,6 +99,8 @@ impl Simulation {
                 outline_area: g.outline_of(k),
             })
             .collect();
+        // The dormant pairs too, as the candidates they are.
+        let (pairs, forces) = self.state.contacts.all_pairs();
         Checkpoint {
             params: self.state.params,
             specs,
@@ -109,9 +111,9 @@ impl Simulation {
             cell: self.state.cell().cloned(),
             cell_build_h: self.state.cell_build_h,
             images: self.state.contacts.images.clone(),
-            pairs: self.state.contacts.pairs.clone(),
+            pairs,
             wall_candidates: self.state.contacts.walls.clone(),
-            forces: self.state.contacts.forces.clone(),
+            forces,
             wall_forces: self.state.contacts.wall_forces.clone(),
             loads: self.state.contacts.loads.clone(),
             skin: self.state.skin,

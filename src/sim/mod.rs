@@ -34,6 +34,12 @@ use crate::team::{take_front, BlockClock, Team, MAX_BLOCKS};
 use crate::timestep::TimeStepper;
 use std::time::{Duration, Instant};
 
+/// The gap, as a fraction of the Verlet skin, beyond which a candidate pair
+/// found at a neighbour build is left dormant (not evaluated) until the
+/// grains' motion could close it (`contact::dormant`): no result depends
+/// on it, only the work per step and how often pairs are woken.
+const WAKE_MARGIN: Real = 0.25;
+
 mod blocks;
 mod build;
 mod cell;
@@ -183,6 +189,8 @@ impl Simulation {
             2.0 * disp + cell_disp >= self.state.skin || disp + wall_disp >= self.state.skin;
         if self.work.rebuilt {
             self.rebuild()?;
+        } else if self.state.contacts.wake(2.0 * disp, self.state.disks.len()) {
+            self.set_blocks();
         }
         Ok(())
     }
@@ -264,6 +272,12 @@ impl Simulation {
             self.state.wall_build_pos = w.pos;
         }
         self.state.contacts.set_walls(&mut self.work.fresh_walls, n);
+        if self.state.cell().is_none() {
+            let margin = WAKE_MARGIN * self.state.skin;
+            self.state
+                .contacts
+                .sleep_far(&self.state.disks.kin, margin, n);
+        }
         self.set_blocks();
         for k in self.state.disks.kin.iter_mut() {
             k.p0 = k.p;
