@@ -58,36 +58,41 @@ impl Contacts {
             return false;
         }
         let bar = reach + self.wake_margin;
-        let (mut pairs, mut forces) = (Vec::new(), Vec::new());
-        std::mem::swap(&mut pairs, &mut self.pairs);
-        std::mem::swap(&mut forces, &mut self.forces);
-        let mut active = pairs.into_iter().zip(forces).peekable();
-        let mut dormant = std::mem::take(&mut self.dormant);
-        let gaps = std::mem::take(&mut self.dormant_gap);
+        // Merged into the spare lists, which then trade places with the
+        // evaluated ones: no allocation once they have grown.
+        let (mut pairs, mut forces) = (
+            std::mem::take(&mut self.spare_pairs),
+            std::mem::take(&mut self.spare_forces),
+        );
+        pairs.clear();
+        forces.clear();
+        let mut active = self.pairs.iter().zip(&self.forces).peekable();
         self.next_wake = Real::INFINITY;
         let mut kept = 0;
-        for (k, g) in gaps.into_iter().enumerate() {
-            let p = dormant[k];
+        for k in 0..self.dormant.len() {
+            let (p, g) = (self.dormant[k], self.dormant_gap[k]);
             if g > bar {
-                dormant[kept] = p;
-                self.dormant_gap.push(g);
+                self.dormant[kept] = p;
+                self.dormant_gap[kept] = g;
                 self.next_wake = self.next_wake.min(g);
                 kept += 1;
                 continue;
             }
             while let Some((a, f)) = active.next_if(|(a, _)| a.key() < p.key()) {
-                self.pairs.push(a);
-                self.forces.push(f);
+                pairs.push(*a);
+                forces.push(*f);
             }
-            self.pairs.push(p);
-            self.forces.push(PairForce::default());
+            pairs.push(p);
+            forces.push(PairForce::default());
         }
         for (a, f) in active {
-            self.pairs.push(a);
-            self.forces.push(f);
+            pairs.push(*a);
+            forces.push(*f);
         }
-        dormant.truncate(kept);
-        self.dormant = dormant;
+        self.dormant.truncate(kept);
+        self.dormant_gap.truncate(kept);
+        self.spare_pairs = std::mem::replace(&mut self.pairs, pairs);
+        self.spare_forces = std::mem::replace(&mut self.forces, forces);
         self.index_pairs(n_disks);
         true
     }
@@ -186,6 +191,67 @@ mod tests {
         out
     }
 
+    /// A law with friction and an unclipped dashpot.
+    fn law() -> LawParams {
+        LawParams {
+            kn: 1e3,
+            ks: 800.0,
+            mu: 0.3,
+            dt: 1e-3,
+            limit: false,
+        }
+    }
+
+    /// Evaluates both lists on `kin` and checks that they give the same
+    /// bits.
+    fn evaluate_both(every: &mut Contacts, sleepy: &mut Contacts, kin: &[DiskKin], step: usize) {
+        let disk_start: Vec<u32> = (0..=kin.len() as u32).collect();
+        for c in [&mut *every, &mut *sleepy] {
+            c.set_blocks(1, &disk_start);
+            c.evaluate(kin, &law(), None, None, None);
+        }
+        let (a, b) = (bits(sleepy), bits(every));
+        let first = a.iter().zip(&b).position(|(x, y)| x != y);
+        assert!(
+            a.len() == b.len() && first.is_none(),
+            "step {step}: {} and {} bits, the first to differ at {first:?}",
+            a.len(),
+            b.len()
+        );
+    }
+
+    /// A dormant pair that the reach brings into touch at once wakes with
+    /// no history, in touch in the very step it wakes: the same bits as
+    /// evaluating every candidate.
+    #[test]
+    fn a_pair_woken_in_touch_gives_the_same_bits() {
+        let (skin, margin) = (0.5, 0.125);
+        let mut kin = scene();
+        let n = kin.len();
+        let mut every = Contacts::default();
+        every.merge_pairs(&mut candidates(&kin, skin), n);
+        every.set_walls(&mut Vec::new(), n);
+        let mut sleepy = every.clone();
+        sleepy.sleep_far(&kin, margin, n);
+        evaluate_both(&mut every, &mut sleepy, &kin, 0);
+        let (k, g) = (0..sleepy.dormant.len())
+            .map(|k| (k, sleepy.dormant_gap[k]))
+            .find(|&(_, g)| g < 0.2)
+            .expect("a dormant pair within 0.2 of touching");
+        let p = sleepy.dormant[k];
+        let (i, j) = (p.i as usize, p.j as usize);
+        let towards = (kin[j].p - kin[i].p).normalize();
+        kin[i].p += (g + 0.02) * towards;
+        assert!(sleepy.wake(2.0 * (g + 0.02), n), "the pair wakes");
+        evaluate_both(&mut every, &mut sleepy, &kin, 1);
+        let touching = sleepy
+            .pairs
+            .iter()
+            .zip(&sleepy.forces)
+            .any(|(q, f)| q.key() == p.key() && f.delta > 0.0);
+        assert!(touching, "the woken pair {:?} is in touch", (i, j));
+    }
+
     /// Leaving the far candidates dormant, and waking them as the disks
     /// move, gives the bits of evaluating every candidate: loads,
     /// histories and forces, step after step, while the disks drift apart
@@ -195,16 +261,8 @@ mod tests {
     #[test]
     fn dormant_pairs_change_no_bit() {
         let (skin, margin) = (0.5, 0.125);
-        let law = LawParams {
-            kn: 1e3,
-            ks: 800.0,
-            mu: 0.3,
-            dt: 1e-3,
-            limit: false,
-        };
         let mut kin = scene();
         let n = kin.len();
-        let disk_start: Vec<u32> = (0..=n as u32).collect();
         let mut every = Contacts::default();
         every.merge_pairs(&mut candidates(&kin, skin), n);
         every.set_walls(&mut Vec::new(), n);
@@ -221,18 +279,7 @@ mod tests {
         assert!(!sleepy.wake(0.25 * margin, n), "nothing within reach yet");
         let (mut wakes, mut woken_in_touch) = (0, 0);
         for step in 0..=40 {
-            for c in [&mut every, &mut sleepy] {
-                c.set_blocks(1, &disk_start);
-                c.evaluate(&kin, &law, None, None, None);
-            }
-            let (a, b) = (bits(&sleepy), bits(&every));
-            let first = a.iter().zip(&b).position(|(x, y)| x != y);
-            assert!(
-                a.len() == b.len() && first.is_none(),
-                "step {step}: {} and {} bits, the first to differ at {first:?}",
-                a.len(),
-                b.len()
-            );
+            evaluate_both(&mut every, &mut sleepy, &kin, step);
             for p in &sleepy.dormant {
                 assert!(gap(&kin, p) > 0.0, "dormant pair {:?} in touch", (p.i, p.j));
             }

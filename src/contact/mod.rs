@@ -128,6 +128,9 @@ pub struct Contacts {
     next_wake: Real,
     /// The gap beyond a pair's reach that makes it dormant (m).
     wake_margin: Real,
+    /// The lists a wake merges into (their last contents are stale).
+    spare_pairs: Vec<Pair>,
+    spare_forces: Vec<PairForce>,
     /// Per disk `d`, `disk_pairs[disk_pair_start[d]..disk_pair_start[d+1]]`
     /// lists `pair << 1 | side` (side 1 when `d` is the pair's `j`), in
     /// increasing pair order.
@@ -480,5 +483,7 @@ impl Contacts {
             + self.images.capacity() * 2
             + self.dormant.capacity() * size_of::<Pair>()
             + self.dormant_gap.capacity() * size_of::<Real>()
+            + self.spare_pairs.capacity() * size_of::<Pair>()
+            + self.spare_forces.capacity() * size_of::<PairForce>()
     }
 }
