@@ -133,7 +133,7 @@ fn gap(kin: &[DiskKin], p: &Pair) -> Real {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::law::LawParams;
+    use crate::contact::eval::tests::law;
     use crate::math::Vec2;
 
     /// 12 × 12 disks of radii 1–1.04 on a lattice whose pitch varies from
@@ -191,15 +191,16 @@ mod tests {
         out
     }
 
-    /// A law with friction and an unclipped dashpot.
-    fn law() -> LawParams {
-        LawParams {
-            kn: 1e3,
-            ks: 800.0,
-            mu: 0.3,
-            dt: 1e-3,
-            limit: false,
-        }
+    /// The candidates within `skin` of `kin` twice: every one evaluated,
+    /// and those beyond a quarter of the skin dormant.
+    fn lists(kin: &[DiskKin], skin: Real) -> (Contacts, Contacts) {
+        let n = kin.len();
+        let mut every = Contacts::default();
+        every.merge_pairs(&mut candidates(kin, skin), n);
+        every.set_walls(&mut Vec::new(), n);
+        let mut sleepy = every.clone();
+        sleepy.sleep_far(kin, 0.25 * skin, n);
+        (every, sleepy)
     }
 
     /// Evaluates both lists on `kin` and checks that they give the same
@@ -225,14 +226,9 @@ mod tests {
     /// evaluating every candidate.
     #[test]
     fn a_pair_woken_in_touch_gives_the_same_bits() {
-        let (skin, margin) = (0.5, 0.125);
-        let mut kin = scene();
+        let (skin, mut kin) = (0.5, scene());
         let n = kin.len();
-        let mut every = Contacts::default();
-        every.merge_pairs(&mut candidates(&kin, skin), n);
-        every.set_walls(&mut Vec::new(), n);
-        let mut sleepy = every.clone();
-        sleepy.sleep_far(&kin, margin, n);
+        let (mut every, mut sleepy) = lists(&kin, skin);
         evaluate_both(&mut every, &mut sleepy, &kin, 0);
         let (k, g) = (0..sleepy.dormant.len())
             .map(|k| (k, sleepy.dormant_gap[k]))
@@ -260,14 +256,9 @@ mod tests {
     /// list the checkpoint keeps is every candidate in key order.
     #[test]
     fn dormant_pairs_change_no_bit() {
-        let (skin, margin) = (0.5, 0.125);
-        let mut kin = scene();
+        let (skin, mut kin) = (0.5, scene());
         let n = kin.len();
-        let mut every = Contacts::default();
-        every.merge_pairs(&mut candidates(&kin, skin), n);
-        every.set_walls(&mut Vec::new(), n);
-        let mut sleepy = every.clone();
-        sleepy.sleep_far(&kin, margin, n);
+        let (mut every, mut sleepy) = lists(&kin, skin);
         let first_dormant: Vec<u64> = sleepy.dormant.iter().map(Pair::key).collect();
         assert!(
             first_dormant.len() > 50 && sleepy.pairs.len() > 100,
@@ -276,7 +267,7 @@ mod tests {
             sleepy.candidate_pairs()
         );
         assert_eq!(sleepy.candidate_pairs(), every.pairs.len());
-        assert!(!sleepy.wake(0.25 * margin, n), "nothing within reach yet");
+        assert!(!sleepy.wake(0.25 * 0.125, n), "nothing within reach yet");
         let (mut wakes, mut woken_in_touch) = (0, 0);
         for step in 0..=40 {
             evaluate_both(&mut every, &mut sleepy, &kin, step);

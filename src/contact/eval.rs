@@ -300,7 +300,7 @@ impl Gaps {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
     /// 4 × 4 disks of radii 1–1.04 on a jittered lattice of pitch 1.9 (so
@@ -328,7 +328,7 @@ mod tests {
     }
 
     /// A law with friction and an unclipped dashpot.
-    fn law() -> LawParams {
+    pub(in crate::contact) fn law() -> LawParams {
         LawParams {
             kn: 1e3,
             ks: 800.0,
