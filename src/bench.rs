@@ -24,6 +24,8 @@ pub const BENCH_DT: Real = 1.8249e-7;
 pub const BENCH_GAMMA_N: Real = 333_942.0;
 /// The reference scene's Verlet skin (m).
 pub const BENCH_SKIN: Real = 4e-5;
+/// Neighbour builds timed after the timed steps.
+pub const NEIGHBOUR_BUILDS: usize = 21;
 
 /// What a benchmark run measured.
 #[derive(Debug, Clone, Serialize)]
@@ -58,6 +60,11 @@ pub struct BenchReport {
     pub candidate_pairs: usize,
     /// Of those, the pairs evaluated (not dormant: `contact::dormant`).
     pub evaluated_pairs: usize,
+    /// Microseconds per neighbour build, the median of [`NEIGHBOUR_BUILDS`]
+    /// builds forced after the timed steps: the broad phase, the merge that
+    /// keeps the contacts' history, the walls' candidates and the dormant
+    /// pairs (a step builds whenever a disk has moved half a skin).
+    pub neighbour_build_us: f64,
     /// Nanoseconds per disk-step spent in each phase of the step.
     pub phase_ns_per_particle_step: PhaseNs,
     /// On several threads: each parallel block's start after its phase
@@ -152,7 +159,7 @@ pub fn run(
 ) -> Result<BenchReport, BenchError> {
     let mut timed = Timed::new(packing, warmup, threads, boundary)?;
     timed.run(steps)?;
-    Ok(timed.report(boundary))
+    Ok(timed.report(boundary)?)
 }
 
 /// The same grains between walls and in a periodic cell, timed in
@@ -202,8 +209,8 @@ pub fn compare(
         ratios.push(per_grain(c, &cell.sim) / per_grain(w, &walls.sim));
     }
     let (walls, periodic) = (
-        walls.report(Boundary::Walls),
-        cell.report(Boundary::Periodic),
+        walls.report(Boundary::Walls)?,
+        cell.report(Boundary::Periodic)?,
     );
     Ok(Comparison {
         ratio: periodic.ns_per_grain_step / walls.ns_per_grain_step,
@@ -256,7 +263,22 @@ impl Timed {
         Ok(t)
     }
 
-    fn report(&self, boundary: Boundary) -> BenchReport {
+    /// The report of the steps timed, then of [`NEIGHBOUR_BUILDS`]
+    /// neighbour builds timed.
+    fn report(&mut self, boundary: Boundary) -> Result<BenchReport, SimError> {
+        let mut report = self.report_steps(boundary);
+        let mut builds = Vec::with_capacity(NEIGHBOUR_BUILDS);
+        for _ in 0..NEIGHBOUR_BUILDS {
+            let t0 = Instant::now();
+            self.sim.rebuild_neighbours()?;
+            builds.push(t0.elapsed().as_secs_f64() * 1e6);
+        }
+        builds.sort_by(f64::total_cmp);
+        report.neighbour_build_us = builds[NEIGHBOUR_BUILDS / 2];
+        Ok(report)
+    }
+
+    fn report_steps(&self, boundary: Boundary) -> BenchReport {
         let (sim, steps, wall_s) = (&self.sim, self.steps, self.wall_s);
         let contacts = sim.contacts().active_pairs();
         let (disks, grains) = (sim.disks().len(), sim.grains().len());
@@ -279,6 +301,7 @@ impl Timed {
             heap_bytes_per_disk: sim.heap_bytes() as f64 / disks as f64,
             candidate_pairs: sim.contacts().candidate_pairs(),
             evaluated_pairs: sim.contacts().pairs.len(),
+            neighbour_build_us: 0.0,
             phase_ns_per_particle_step: PhaseNs {
                 update_neighbors: phase(t1.update_neighbors, t0.update_neighbors),
                 compute_contacts: phase(t1.compute_contacts, t0.compute_contacts),

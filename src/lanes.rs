@@ -3,12 +3,16 @@
 //! 64-byte records in eight registers into eight registers of one field
 //! each, and back.
 
-/// Whether this CPU runs the lanes (AVX-512F, detected once).
+/// Whether this CPU runs the lanes (AVX-512F, and POPCNT that every
+/// AVX-512 CPU has, for the broad phase's count of pairs kept; detected
+/// once).
 pub(crate) fn available() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         static HAS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-        *HAS.get_or_init(|| is_x86_feature_detected!("avx512f"))
+        *HAS.get_or_init(|| {
+            is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("popcnt")
+        })
     }
     #[cfg(not(target_arch = "x86_64"))]
     false

@@ -188,9 +188,11 @@ fn bench_json_has_the_documented_keys() {
         "contacts",
         "contacts_per_s",
         "threads",
+        "neighbour_build_us",
     ] {
         assert!(v.get(key).is_some(), "missing key {key}");
     }
+    assert!(v["neighbour_build_us"].as_f64().unwrap() > 0.0, "{v}");
     assert_eq!(v["steps"], 50);
     assert_eq!(v["threads"], 2);
     // A touching 10 x 10 lattice under gravity: every vertical contact is

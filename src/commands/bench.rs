@@ -53,7 +53,8 @@ fn text(r: &BenchReport) -> String {
     let mut s = format!(
         "{} disks in {} grains{}; threads: {}, parallel blocks: {}; {} steps in {:.3} s\n\
          {:.1} ns per particle-step, {:.1} ns per grain-step\n\
-         {} contacts, {:.3e} contacts per second, {} neighbour rebuilds, {:.0} heap bytes per disk",
+         {} contacts, {:.3e} contacts per second, {} neighbour rebuilds, {:.0} heap bytes per disk\n\
+         {:.1} µs per neighbour build ({:.1} ns per disk)",
         r.disks,
         r.grains,
         match r.boundary {
@@ -69,7 +70,9 @@ fn text(r: &BenchReport) -> String {
         r.contacts,
         r.contacts_per_s,
         r.rebuilds,
-        r.heap_bytes_per_disk
+        r.heap_bytes_per_disk,
+        r.neighbour_build_us,
+        r.neighbour_build_us * 1e3 / r.disks as f64
     );
     if let Some(b) = &r.block_us_per_step {
         for (phase, blocks) in [

@@ -261,9 +261,9 @@ impl BroadPhase {
     /// [`BroadPhase::search`] with the lanes.
     ///
     /// # Safety
-    /// The CPU must have AVX-512F ([`crate::lanes::available`]).
+    /// The CPU must have AVX-512F and POPCNT ([`crate::lanes::available`]).
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
+    #[target_feature(enable = "avx512f,popcnt")]
     unsafe fn search_in_lanes(&mut self, nx: usize, ny: usize, cell: Real, skin: Real) -> usize {
         self.search::<true>(nx, ny, cell, skin)
     }

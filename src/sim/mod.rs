@@ -195,6 +195,13 @@ impl Simulation {
         Ok(())
     }
 
+    /// Rebuilds the candidate lists now, as a step does once a disk has
+    /// moved half a skin: the forces that follow are the same (the
+    /// benchmark's handle on the neighbour build, `grainlab bench`).
+    pub fn rebuild_neighbours(&mut self) -> Result<(), SimError> {
+        self.rebuild()
+    }
+
     /// Rebuilds the candidate lists now, keeping contact history. In a
     /// periodic cell the grains are first brought back into the cell.
     fn rebuild(&mut self) -> Result<(), SimError> {

@@ -15,8 +15,8 @@ use std::ops::Range;
 /// branch on how many.
 ///
 /// # Safety
-/// The CPU must have AVX-512F ([`crate::lanes::available`]).
-#[target_feature(enable = "avx512f")]
+/// The CPU must have AVX-512F and POPCNT ([`crate::lanes::available`]).
+#[target_feature(enable = "avx512f,popcnt")]
 #[inline]
 pub(super) unsafe fn look(
     s: &Sorted,
