@@ -29,8 +29,14 @@ impl Contacts {
         let mut kept = 0;
         for k in 0..self.pairs.len() {
             let p = self.pairs[k];
-            let g = gap(kin, &p);
-            if g > margin {
+            let (a, b) = (&kin[p.i as usize], &kin[p.j as usize]);
+            // Beyond the margin by the squared distance: the square root
+            // for the pairs set aside only. Either test may call a pair
+            // at the margin to round-off; a pair set aside wakes by its
+            // gap, so it never wakes late.
+            let (d2, bar) = ((b.p - a.p).norm_squared(), a.r + b.r + margin);
+            if d2 > bar * bar {
+                let g = d2.sqrt() - (a.r + b.r);
                 self.dormant.push(Pair { hist: 0.0, ..p });
                 self.dormant_gap.push(g);
                 self.next_wake = self.next_wake.min(g);
@@ -124,6 +130,7 @@ impl Contacts {
     }
 }
 
+#[cfg(test)]
 /// The gap between the two disks of `p` (m; negative when they overlap).
 fn gap(kin: &[DiskKin], p: &Pair) -> Real {
     let (a, b) = (&kin[p.i as usize], &kin[p.j as usize]);

@@ -178,6 +178,27 @@ impl Contacts {
     /// carrying the history of pairs present in both lists, and rebuilds the
     /// per-disk index lists for `n_disks` disks.
     pub fn merge_pairs(&mut self, fresh: &mut Vec<Pair>, n_disks: usize) {
+        self.carry_history(fresh);
+        self.index_pairs(n_disks);
+    }
+
+    /// [`Contacts::merge_pairs`], the pairs farther apart than `margin` at
+    /// the disks' centres `kin` then set aside as [`Contacts::sleep_far`]
+    /// does: the lists indexed once.
+    pub fn merge_pairs_sleeping(
+        &mut self,
+        fresh: &mut Vec<Pair>,
+        kin: &[DiskKin],
+        margin: Real,
+        n_disks: usize,
+    ) {
+        self.carry_history(fresh);
+        self.sleep_far(kin, margin, n_disks);
+    }
+
+    /// Replaces the candidate pairs by `fresh`, carrying the history of
+    /// pairs present in both lists; the forces zeroed, none dormant.
+    fn carry_history(&mut self, fresh: &mut Vec<Pair>) {
         let mut old = 0;
         for p in fresh.iter_mut() {
             let key = p.key();
@@ -194,7 +215,6 @@ impl Contacts {
         self.dormant.clear();
         self.dormant_gap.clear();
         self.next_wake = Real::INFINITY;
-        self.index_pairs(n_disks);
     }
 
     /// Rebuilds the per-disk index lists of the pairs (and zeroes the

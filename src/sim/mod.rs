@@ -254,9 +254,16 @@ impl Simulation {
             }
         }
         let n = self.state.disks.len();
-        self.state
-            .contacts
-            .merge_pairs(&mut self.work.fresh_pairs, n);
+        let fresh = &mut self.work.fresh_pairs;
+        if self.state.cell().is_none() {
+            let margin = WAKE_MARGIN * self.state.skin;
+            let kin = &self.state.disks.kin;
+            self.state
+                .contacts
+                .merge_pairs_sleeping(fresh, kin, margin, n);
+        } else {
+            self.state.contacts.merge_pairs(fresh, n);
+        }
         self.state.contacts.set_images(&mut self.work.fresh_images);
         self.work.fresh_walls.clear();
         if let Some(w) = self.state.walls() {
@@ -279,12 +286,6 @@ impl Simulation {
             self.state.wall_build_pos = w.pos;
         }
         self.state.contacts.set_walls(&mut self.work.fresh_walls, n);
-        if self.state.cell().is_none() {
-            let margin = WAKE_MARGIN * self.state.skin;
-            self.state
-                .contacts
-                .sleep_far(&self.state.disks.kin, margin, n);
-        }
         self.set_blocks();
         for k in self.state.disks.kin.iter_mut() {
             k.p0 = k.p;
