@@ -68,6 +68,21 @@ commit_source() {
   echo "$key $src"
 }
 
+# commit_binary BASE REV: builds REV (a commit, or WORKTREE: the tree as
+# it is, rebuilt each time) once into BASE/<key>/grainlab and prints that
+# path.
+commit_binary() {
+  local base=$1 rev=$2 key src line
+  line=$(commit_source "$base" "$rev") || exit
+  read -r key src <<<"$line"
+  if [ "$rev" = WORKTREE ] || [ ! -x "$base/$key/grainlab" ]; then
+    echo "building $rev" >&2
+    (cd "$src" && CARGO_TARGET_DIR=$base/$key/target cargo build --release --quiet) >&2
+    cp "$base/$key/target/release/grainlab" "$base/$key/grainlab"
+  fi
+  echo "$base/$key/grainlab"
+}
+
 # variant_rounds DIR ROUNDS STEPS PACKING VARIANT...: ROUNDS rounds of
 # `grainlab bench --packing PACKING --steps STEPS --json`, the variants
 # built by patch_variants DIR in turn each round; prints "VARIANT JSON"

@@ -31,20 +31,7 @@ esac
 base=$here/target/bench/sweep_before_after
 . "$here/benches/patched_build.sh"
 
-binary_of() {  # $1: commit or WORKTREE; prints the path of its grainlab
-  local rev=$1 key src
-  local line
-  line=$(commit_source "$base" "$rev") || exit
-  read -r key src <<<"$line"
-  if [ "$rev" = WORKTREE ] || [ ! -x "$base/$key/grainlab" ]; then
-    echo "building $rev" >&2
-    (cd "$src" && CARGO_TARGET_DIR=$base/$key/target cargo build --release --quiet) >&2
-    cp "$base/$key/target/release/grainlab" "$base/$key/grainlab"
-  fi
-  echo "$base/$key/grainlab"
-}
-
-bin_b=$(binary_of "$before"); bin_a=$(binary_of "$after")
+bin_b=$(commit_binary "$base" "$before"); bin_a=$(commit_binary "$base" "$after")
 run=$base/run-$(date +%Y%m%d-%H%M%S)
 mkdir -p "$run"
 pin=${PIN:-}
