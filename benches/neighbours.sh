@@ -18,7 +18,9 @@
 # presets/ottawa_angular_compaction.toml`). The bench scene's skin is
 # 4e-5 m on every packing (a real run's: a tenth of the mean disk
 # diameter, 1.5e-5 m on that sample).
-# VARIANTS="head ..." picks some of them.
+# VARIANTS="head ..." picks some of them, or others: skip_empty
+# (benches/lanes/skip_empty.patch: the lanes skip the store of a run that
+# keeps nothing; tried and not kept, docs/performance.md).
 # usage: benches/neighbours.sh [ROUNDS] [STEPS] [PACKING.csv ...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)

@@ -16,10 +16,10 @@ use crate::model::DiskKin;
 impl Contacts {
     /// Sets aside the candidate pairs whose gap at the disks' current
     /// centres (the build's) exceeds `margin` (m), and re-indexes the rest
-    /// for `n_disks` disks. Call at a neighbour build, after
-    /// [`Contacts::merge_pairs`]; not in a periodic cell, whose strain
-    /// moves image pairs without moving their disks.
-    pub fn sleep_far(&mut self, kin: &[DiskKin], margin: Real, n_disks: usize) {
+    /// for `n_disks` disks: a neighbour build's, after the merge
+    /// ([`Contacts::merge_pairs_sleeping`]); not in a periodic cell, whose
+    /// strain moves image pairs without moving their disks.
+    pub(super) fn sleep_far(&mut self, kin: &[DiskKin], margin: Real, n_disks: usize) {
         debug_assert!(
             self.images.is_empty(),
             "no dormant pairs in a periodic cell"
@@ -199,14 +199,16 @@ mod tests {
     }
 
     /// The candidates within `skin` of `kin` twice: every one evaluated,
-    /// and those beyond a quarter of the skin dormant.
+    /// and those beyond a quarter of the skin dormant (merged as a build
+    /// merges them).
     fn lists(kin: &[DiskKin], skin: Real) -> (Contacts, Contacts) {
         let n = kin.len();
         let mut every = Contacts::default();
         every.merge_pairs(&mut candidates(kin, skin), n);
         every.set_walls(&mut Vec::new(), n);
-        let mut sleepy = every.clone();
-        sleepy.sleep_far(kin, 0.25 * skin, n);
+        let mut sleepy = Contacts::default();
+        sleepy.merge_pairs_sleeping(&mut candidates(kin, skin), kin, 0.25 * skin, n);
+        sleepy.set_walls(&mut Vec::new(), n);
         (every, sleepy)
     }
 

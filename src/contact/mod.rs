@@ -122,7 +122,7 @@ pub struct Contacts {
     pub forces: Vec<PairForce>,
     /// Candidate pairs too far apart at the neighbour build to touch yet
     /// (`dormant`), sorted by pair key, not evaluated; their gaps then, and
-    /// the smallest of those: see [`Contacts::sleep_far`].
+    /// the smallest of those: see [`Contacts::merge_pairs_sleeping`].
     dormant: Vec<Pair>,
     dormant_gap: Vec<Real>,
     next_wake: Real,
@@ -182,9 +182,10 @@ impl Contacts {
         self.index_pairs(n_disks);
     }
 
-    /// [`Contacts::merge_pairs`], the pairs farther apart than `margin` at
-    /// the disks' centres `kin` then set aside as [`Contacts::sleep_far`]
-    /// does: the lists indexed once.
+    /// [`Contacts::merge_pairs`], then the pairs whose gap at the disks'
+    /// centres `kin` (the build's) exceeds `margin` (m) set aside, dormant
+    /// (`contact::dormant`): the lists indexed once. Not in a periodic
+    /// cell, whose strain moves image pairs without moving their disks.
     pub fn merge_pairs_sleeping(
         &mut self,
         fresh: &mut Vec<Pair>,
