@@ -20,7 +20,8 @@
 # docs/performance.md), with benches/lanes/scatter_all.patch (every
 # lane's loads added, zero where apart, instead of branching on the lanes
 # in touch; tried and not kept) and with benches/lanes/scalar.patch
-# (neither lanes chosen: the step as before them), then ROUNDS rounds, the
+# (no lanes chosen: the step, and the neighbour search, as before them),
+# then ROUNDS rounds, the
 # variants in turn each round,
 # of `grainlab bench --packing P --steps STEPS --json` on each packing.
 # benches/lanes/moment_terms.patch (a periodic cell's six moment terms of
