@@ -67,7 +67,10 @@ pub fn render(fig: &impl Draw, size: (u32, u32)) -> Result<Figure, String> {
         let mut enc = png::Encoder::new(&mut png, size.0, size.1);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::Best);
+        // The default level: within 2 % of the best's size on the run's
+        // figures, at a third of its time, which was 8 % of a short
+        // cyclic run's (docs/performance.md, "What the figures cost").
+        enc.set_compression(png::Compression::Default);
         enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
         let mut w = enc.write_header().map_err(err)?;
         w.write_image_data(&rgb).map_err(err)?;
