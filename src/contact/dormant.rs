@@ -65,13 +65,17 @@ impl Contacts {
         }
         let bar = reach + self.wake_margin;
         // Merged into the spare lists, which then trade places with the
-        // evaluated ones: no allocation once they have grown.
+        // evaluated ones: room for every candidate, so no allocation until
+        // the next build, and no list doubled past them.
         let (mut pairs, mut forces) = (
             std::mem::take(&mut self.spare_pairs),
             std::mem::take(&mut self.spare_forces),
         );
         pairs.clear();
         forces.clear();
+        let candidates = self.candidate_pairs();
+        pairs.reserve_exact(candidates);
+        forces.reserve_exact(candidates);
         let mut active = self.pairs.iter().zip(&self.forces).peekable();
         self.next_wake = Real::INFINITY;
         let mut kept = 0;
@@ -296,9 +300,25 @@ mod tests {
             }
             let disp = kin.iter().map(|d| (d.p - d.p0).norm()).fold(0.0, Real::max);
             assert!(2.0 * disp < skin, "no rebuild due");
-            wakes += sleepy.wake(2.0 * disp, n) as usize;
+            // A wake merges into the spare lists with room for every
+            // candidate, not more: a pair woken past a power of two
+            // doubles neither.
+            let room = |held: usize| held.max(sleepy.candidate_pairs());
+            let room = (
+                room(sleepy.spare_pairs.capacity()),
+                room(sleepy.spare_forces.capacity()),
+            );
+            if sleepy.wake(2.0 * disp, n) {
+                wakes += 1;
+                let held = (sleepy.pairs.capacity(), sleepy.forces.capacity());
+                assert!(
+                    held.0 <= room.0 && held.1 <= room.1,
+                    "a wake left room for {held:?} pairs and forces, not {room:?}"
+                );
+            }
         }
         assert!(wakes >= 2, "woke {wakes} times");
+
         assert!(woken_in_touch > 0, "no woken pair came into touch");
         let (pairs, _) = sleepy.all_pairs();
         assert!(pairs.windows(2).all(|w| w[0].key() < w[1].key()));
