@@ -463,8 +463,9 @@ mod tests {
     /// Runs of eight single-disk grains in lanes, and clumps' disks placed
     /// eight at a time, give the bits of the grain-by-grain loop: states,
     /// disks, the displacement and the first non-finite grain, on 9 disks,
-    /// a run of 14 clumps (four groups of their disks in lanes, the rest
-    /// not), 10 disks (a run in lanes, two not), a clump of 9 and a disk,
+    /// a run of 17 clumps of 2–16 disks (nine groups of their disks in
+    /// lanes, of one grain, two or three, the rest not), 10 disks (a run in
+    /// lanes, two not), a clump of 9 and a disk,
     /// with and without local damping of either kind and a cell's mean
     /// field, one grain held (no inverse mass) and one, a disk or a clump
     /// placed in lanes, gone non-finite.
@@ -474,12 +475,14 @@ mod tests {
             eprintln!("no AVX-512F on this CPU: the lanes are not used, nothing to compare");
             return;
         }
-        // Disks 0–8; a run of 14 clumps, disks 9–67, whose first 32 disks
-        // are placed in lanes (`PLACE_BEHIND` disks behind their grains'
-        // step: four groups) and the rest one by one; disks; a clump of
-        // 9, one by one; a disk.
+        // Disks 0–8; a run of 17 clumps (grains 9–25), disks 9–104, whose
+        // first 72 disks are placed in lanes (`PLACE_BEHIND` disks behind
+        // their grains' step: nine groups, the first and fourth of one
+        // grain's disks, the third, seventh and eighth of two grains') and
+        // the rest one by one; disks (grains 26–35); a clump of 9, one by
+        // one; a disk.
         let mut disk_start: Vec<u32> = (0..=9).collect();
-        for size in [3, 2, 4, 5, 3, 6, 4, 5, 2, 7, 5, 4, 3, 6] {
+        for size in [12, 3, 2, 16, 4, 5, 3, 6, 9, 4, 5, 2, 7, 5, 4, 3, 6] {
             disk_start.push(disk_start.last().unwrap() + size);
         }
         let end = *disk_start.last().unwrap();
@@ -532,7 +535,7 @@ mod tests {
         };
         let field = Mat2::new(0.13, 0.021, -0.037, -0.11);
         for affine in [None, Some(field)] {
-            for broken in [None, Some(25), Some(11)] {
+            for broken in [None, Some(28), Some(11)] {
                 for alpha in [0.0, 0.7] {
                     for damp_contacts_only in [false, true] {
                         let k = StepConsts {

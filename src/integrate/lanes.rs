@@ -166,21 +166,49 @@ mod x86 {
         worst: Real,
     ) -> Real {
         let (grain, kin, offset) = (&grain[..LANES], &mut kin[..LANES], &offset[..LANES]);
-        let state: [&GrainState; LANES] =
-            std::array::from_fn(|lane| &states[grain[lane] as usize - first]);
-        // SAFETY: eight 64-byte states and kin lines and sixteen f64 of
-        // offsets (the slices above), read as f64 (repr(C)).
-        let (s, line, o) = unsafe {
+        // The grains' states, a field per register (theta left out). The
+        // disks of a run are in grain order, so eight of them mostly
+        // belong to one clump or two: then each field is one value or two,
+        // broadcast and blended, and the 8 × 8 transpose, which the lanes'
+        // shuffles are mostly spent on, is left for eight disks of three
+        // grains or more. (Written here, not in a function: one returning
+        // eight registers is not inlined, and passes them through memory.)
+        let state = |lane: usize| &states[grain[lane] as usize - first];
+        // SAFETY: eight u32 (the slice is `grain[..8]`).
+        let g = _mm512_cvtepu32_epi64(unsafe { _mm256_loadu_si256(grain.as_ptr() as *const _) });
+        let lanes_of =
+            |lane: usize| _mm512_cmpeq_epi64_mask(g, _mm512_set1_epi64(grain[lane] as i64));
+        let of_b = lanes_of(LANES - 1);
+        let [px, py, vx, vy, _, omega, cos, sin] = if lanes_of(0) | of_b == 0xFF {
+            let (a, b) = (state(0), state(LANES - 1));
+            let field =
+                |x: Real, y: Real| _mm512_mask_blend_pd(of_b, _mm512_set1_pd(x), _mm512_set1_pd(y));
+            let zero = _mm512_setzero_pd();
+            [
+                field(a.pos.x, b.pos.x),
+                field(a.pos.y, b.pos.y),
+                field(a.vel.x, b.vel.x),
+                field(a.vel.y, b.vel.y),
+                zero,
+                field(a.omega, b.omega),
+                field(a.cos, b.cos),
+                field(a.sin, b.sin),
+            ]
+        } else {
+            // SAFETY: eight 64-byte states, read as f64 (repr(C)).
+            transpose(std::array::from_fn(|lane| unsafe {
+                _mm512_loadu_pd(state(lane) as *const GrainState as *const f64)
+            }))
+        };
+        // SAFETY: eight 64-byte kin lines and sixteen f64 of offsets (the
+        // slices above), read as f64 (repr(C)).
+        let (line, o) = unsafe {
             let o = offset.as_ptr() as *const f64;
             (
-                transpose(std::array::from_fn(|lane| {
-                    _mm512_loadu_pd(state[lane] as *const GrainState as *const f64)
-                })),
                 transpose(rows(kin.as_ptr() as *const f64)),
                 [_mm512_loadu_pd(o), _mm512_loadu_pd(o.add(8))],
             )
         };
-        let [px, py, vx, vy, _, omega, cos, sin] = s;
         let (ox, oy) = permute2(
             o[0],
             o[1],
