@@ -154,19 +154,28 @@ pub fn bands(sim: &Simulation, solid: Solid) -> Option<Bands> {
 const GRID: usize = 64;
 
 /// The fraction of the disk at `(x, y)` of radius `r` inside `win`, by a
-/// midpoint grid over its bounding square.
+/// midpoint grid over its bounding square. Each grid row's offset from the
+/// centre, squared, and whether it lies in the window's height are formed
+/// once, not at every point (the same values: the same operations), and
+/// the points counted without a branch; the counts are integers, so the
+/// fraction is the point-by-point test's to the bit.
 fn grid_fraction(x: Real, y: Real, r: Real, win: &[Real; 4]) -> Real {
+    let at = |c: Real, k: usize| c - r + (k as Real + 0.5) * 2.0 * r / GRID as Real;
+    let (mut dy2, mut in_y) = ([0.0; GRID], [false; GRID]);
+    for j in 0..GRID {
+        let py = at(y, j);
+        dy2[j] = (py - y).powi(2);
+        in_y[j] = py >= win[2] && py <= win[3];
+    }
+    let r2 = r * r;
     let (mut disk, mut both) = (0usize, 0usize);
     for i in 0..GRID {
-        let px = x - r + (i as Real + 0.5) * 2.0 * r / GRID as Real;
+        let px = at(x, i);
+        let (dx2, in_x) = ((px - x).powi(2), px >= win[0] && px <= win[1]);
         for j in 0..GRID {
-            let py = y - r + (j as Real + 0.5) * 2.0 * r / GRID as Real;
-            if (px - x).powi(2) + (py - y).powi(2) <= r * r {
-                disk += 1;
-                if px >= win[0] && px <= win[1] && py >= win[2] && py <= win[3] {
-                    both += 1;
-                }
-            }
+            let inside = dx2 + dy2[j] <= r2;
+            disk += inside as usize;
+            both += (inside & in_x & in_y[j]) as usize;
         }
     }
     both as Real / disk.max(1) as Real
@@ -187,8 +196,66 @@ fn segment_outside(r: Real, h: Real) -> Real {
 
 #[cfg(test)]
 mod tests {
-    use super::segment_outside;
+    use super::{grid_fraction, segment_outside, Real, GRID};
     use std::f64::consts::PI;
+
+    /// The grid's fraction point by point, as it was first written.
+    fn grid_fraction_by_point(x: Real, y: Real, r: Real, win: &[Real; 4]) -> Real {
+        let (mut disk, mut both) = (0usize, 0usize);
+        for i in 0..GRID {
+            let px = x - r + (i as Real + 0.5) * 2.0 * r / GRID as Real;
+            for j in 0..GRID {
+                let py = y - r + (j as Real + 0.5) * 2.0 * r / GRID as Real;
+                if (px - x).powi(2) + (py - y).powi(2) <= r * r {
+                    disk += 1;
+                    if px >= win[0] && px <= win[1] && py >= win[2] && py <= win[3] {
+                        both += 1;
+                    }
+                }
+            }
+        }
+        both as Real / disk.max(1) as Real
+    }
+
+    /// The grid counts the points of the point-by-point test, bit for bit,
+    /// on disks cut by a window's corner, by two opposite edges, wholly in
+    /// and wholly out, with edges through grid points; and a quarter disk
+    /// is a quarter to the grid's resolution.
+    #[test]
+    fn the_grid_counts_the_points_one_by_one() {
+        let win = [0.0, 1.0, 0.0, 2.0];
+        let mut cases = vec![
+            (0.0, 0.0, 0.3),
+            (1.0, 2.0, 0.25),
+            (0.5, 1.0, 0.7),
+            (0.5, 1.0, 0.1),
+        ];
+        cases.extend([(5.0, 5.0, 0.2), (0.02, 1.98, 1e-3), (-0.1, 0.05, 0.15)]);
+        // Both edges through grid points: column 40 at x = 1, row 20 at
+        // y = 2, exactly (all in binary fractions).
+        cases.push((0.8671875, 2.1796875, 0.5));
+        for k in 0..40 {
+            let k = k as Real;
+            let (x, y) = (
+                0.05 * (k * 1.7).sin() + (k % 2.0),
+                2.0 * (k % 3.0) / 2.0 + 0.1 * k.cos(),
+            );
+            cases.push((x, y, 0.05 + 0.01 * k));
+        }
+        for (x, y, r) in cases {
+            let (fast, slow) = (
+                grid_fraction(x, y, r, &win),
+                grid_fraction_by_point(x, y, r, &win),
+            );
+            assert_eq!(
+                fast.to_bits(),
+                slow.to_bits(),
+                "disk ({x}, {y}) r {r}: {fast} vs {slow}"
+            );
+        }
+        let quarter = grid_fraction(0.0, 0.0, 0.3, &win);
+        assert!((quarter - 0.25).abs() < 0.02, "a quarter disk: {quarter}");
+    }
 
     #[test]
     fn segments_of_a_unit_disk() {
