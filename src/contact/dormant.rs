@@ -318,7 +318,6 @@ mod tests {
             }
         }
         assert!(wakes >= 2, "woke {wakes} times");
-
         assert!(woken_in_touch > 0, "no woken pair came into touch");
         let (pairs, _) = sleepy.all_pairs();
         assert!(pairs.windows(2).all(|w| w[0].key() < w[1].key()));
