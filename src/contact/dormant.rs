@@ -303,10 +303,10 @@ mod tests {
             // A wake merges into the spare lists with room for every
             // candidate, not more: a pair woken past a power of two
             // doubles neither.
-            let room = |held: usize| held.max(sleepy.candidate_pairs());
+            let candidates = sleepy.candidate_pairs();
             let room = (
-                room(sleepy.spare_pairs.capacity()),
-                room(sleepy.spare_forces.capacity()),
+                sleepy.spare_pairs.capacity().max(candidates),
+                sleepy.spare_forces.capacity().max(candidates),
             );
             if sleepy.wake(2.0 * disp, n) {
                 wakes += 1;

@@ -179,7 +179,7 @@ mod x86 {
         let lanes_of =
             |lane: usize| _mm512_cmpeq_epi64_mask(g, _mm512_set1_epi64(grain[lane] as i64));
         let of_b = lanes_of(LANES - 1);
-        let [px, py, vx, vy, _, omega, cos, sin] = if lanes_of(0) | of_b == 0xFF {
+        let [px, py, vx, vy, _, omega, cos, sin] = if (lanes_of(0) | of_b) == 0xFF {
             let (a, b) = (state(0), state(LANES - 1));
             let field =
                 |x: Real, y: Real| _mm512_mask_blend_pd(of_b, _mm512_set1_pd(x), _mm512_set1_pd(y));
