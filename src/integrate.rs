@@ -226,11 +226,12 @@ fn integrate_block<const AFFINE: bool>(
             let d = c.disk_start[g] as usize - d_base;
             // SAFETY: the CPU has AVX-512F (`crate::lanes::available`).
             let b = unsafe {
-                lanes::step::<AFFINE>(
+                lanes::step::<AFFINE, false>(
                     g,
                     &mut states[o..],
                     &mut kin[d..],
                     &loads[d..],
+                    &[[0.0; lanes::LANES]; 3],
                     &c,
                     &k,
                     &l,
@@ -243,17 +244,65 @@ fn integrate_block<const AFFINE: bool>(
             o += lanes::LANES;
             continue;
         }
+        // Eight clumps: their resultants summed one by one, their states
+        // stepped in lanes, their disks placed behind as below.
+        #[cfg(target_arch = "x86_64")]
+        if in_lanes
+            && o + lanes::LANES <= states.len()
+            && (g..g + lanes::LANES).all(|h| c.disk_start[h + 1] - c.disk_start[h] > 1)
+        {
+            let mut sums = [[0.0; lanes::LANES]; 3];
+            for (lane, s) in states[o..o + lanes::LANES].iter().enumerate() {
+                let h = g + lane;
+                if AFFINE {
+                    let m = &mut arm_moment[h / STRESS_CHUNK - c0];
+                    add_arm_moment(m, s, c.disk_start, h, offset, loads, d_base);
+                }
+                let (f, t) = contact_resultant(h, s, c.disk_start, offset, loads, d_base);
+                (sums[0][lane], sums[1][lane], sums[2][lane]) = (f.x, f.y, t);
+            }
+            // SAFETY: the CPU has AVX-512F (`crate::lanes::available`).
+            let b = unsafe {
+                lanes::step::<AFFINE, true>(
+                    g,
+                    &mut states[o..],
+                    &mut kin[..0],
+                    &loads[..0],
+                    &sums,
+                    &c,
+                    &k,
+                    &l,
+                    &mut worst,
+                )
+            };
+            if b != 0 && bad == u32::MAX {
+                bad = (g + b.trailing_zeros() as usize) as u32;
+            }
+            if pending == placed_to {
+                pending = d0;
+            }
+            placed_to = c.disk_start[g + lanes::LANES] as usize;
+            o += lanes::LANES;
+            worst = place_behind::<AFFINE>(
+                first,
+                states,
+                kin,
+                &c,
+                offset,
+                d_base,
+                &k,
+                &l,
+                &mut pending,
+                placed_to,
+                worst,
+            );
+            continue;
+        }
         let s = &mut states[o];
         o += 1;
         if AFFINE && d1 - d0 > 1 {
             let m = &mut arm_moment[g / STRESS_CHUNK - c0];
-            for d in d0..d1 {
-                let (a, f) = (rotate(s.cos, s.sin, offset[d]), loads[d - d_base].f);
-                m[0] += a.x * f.x;
-                m[1] += a.x * f.y;
-                m[2] += a.y * f.x;
-                m[3] += a.y * f.y;
-            }
+            add_arm_moment(m, s, c.disk_start, g, offset, loads, d_base);
         }
         let (mut f, mut t) = contact_resultant(g, s, c.disk_start, offset, loads, d_base);
         let contact = f;
@@ -310,29 +359,87 @@ fn integrate_block<const AFFINE: bool>(
         {
             bad = g as u32;
         }
-        #[cfg(target_arch = "x86_64")]
-        while placed_to - pending >= lanes::LANES + PLACE_BEHIND {
-            let d = pending - d_base;
-            // SAFETY: only `in_lanes`, set where the CPU has AVX-512F,
-            // moves `placed_to`.
-            worst = unsafe {
-                lanes::place::<AFFINE>(
-                    first,
-                    states,
-                    &c.grain[pending..],
-                    &mut kin[d..],
-                    &offset[pending..],
-                    &k,
-                    &l,
-                    worst,
-                )
-            };
-            pending += lanes::LANES;
-        }
+        worst = place_behind::<AFFINE>(
+            first,
+            states,
+            kin,
+            &c,
+            offset,
+            d_base,
+            &k,
+            &l,
+            &mut pending,
+            placed_to,
+            worst,
+        );
     }
     let run = pending..placed_to;
     worst = place_run::<AFFINE>(first, states, kin, &c, offset, d_base, &k, &l, run, worst);
     (bad, worst)
+}
+
+/// Adds clump `g`'s arm moment `Σ arm ⊗ F` (its disks' arms from its
+/// state `s`, its loads from global disk `d_base`) to `m`
+/// (`[xx, xy, yx, yy]`).
+#[inline(always)]
+fn add_arm_moment(
+    m: &mut [Real; 4],
+    s: &GrainState,
+    disk_start: &[u32],
+    g: usize,
+    offset: &[Vec2],
+    loads: &[DiskLoad],
+    d_base: usize,
+) {
+    for d in disk_start[g] as usize..disk_start[g + 1] as usize {
+        let (a, f) = (rotate(s.cos, s.sin, offset[d]), loads[d - d_base].f);
+        m[0] += a.x * f.x;
+        m[1] += a.x * f.y;
+        m[2] += a.y * f.x;
+        m[3] += a.y * f.y;
+    }
+}
+
+/// Places the stepped clumps' disks `pending..placed_to` (global indices)
+/// in lanes, eight at a time, all but the last [`PLACE_BEHIND`] and a
+/// few; moves `pending` past them and returns `worst` with their squared
+/// displacements folded in. Only the lanes move `placed_to`.
+#[allow(clippy::too_many_arguments)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))]
+#[inline(always)]
+fn place_behind<const AFFINE: bool>(
+    first: usize,
+    states: &[GrainState],
+    kin: &mut [DiskKin],
+    c: &GrainConsts,
+    offset: &[Vec2],
+    d_base: usize,
+    k: &StepConsts,
+    l: &Mat2,
+    pending: &mut usize,
+    placed_to: usize,
+    mut worst: Real,
+) -> Real {
+    #[cfg(target_arch = "x86_64")]
+    while placed_to - *pending >= lanes::LANES + PLACE_BEHIND {
+        let d = *pending - d_base;
+        // SAFETY: only the lanes, run where the CPU has AVX-512F, move
+        // `placed_to`.
+        worst = unsafe {
+            lanes::place::<AFFINE>(
+                first,
+                states,
+                &c.grain[*pending..],
+                &mut kin[d..],
+                &offset[*pending..],
+                k,
+                l,
+                worst,
+            )
+        };
+        *pending += lanes::LANES;
+    }
+    worst
 }
 
 /// How many disks behind the last clump stepped its run's disks are
@@ -460,12 +567,15 @@ mod tests {
         bits
     }
 
-    /// Runs of eight single-disk grains in lanes, and clumps' disks placed
-    /// eight at a time, give the bits of the grain-by-grain loop: states,
-    /// disks, the displacement and the first non-finite grain, on 9 disks,
-    /// a run of 17 clumps of 2–16 disks (nine groups of their disks in
-    /// lanes, of one grain, two or three, the rest not), 10 disks (a run in
-    /// lanes, two not), a clump of 9 and a disk,
+    /// Runs of eight single-disk grains in lanes, runs of eight clumps
+    /// stepped in lanes, and clumps' disks placed eight at a time, give the
+    /// bits of the grain-by-grain loop: states, disks, the displacement and
+    /// the first non-finite grain, on 9 disks, a run of 17 clumps of 2–16
+    /// disks (two runs of eight stepped in lanes, one of them with a clump
+    /// that does not spin, the last clump not; nine groups of their disks
+    /// placed in lanes, of one grain, two or three, the rest not), 10 disks
+    /// (a run in lanes, two not), a clump of 9, a disk and eight clumps
+    /// stepped in lanes that end the block,
     /// with and without local damping of either kind and a cell's mean
     /// field, one grain held (no inverse mass) and one, a disk or a clump
     /// placed in lanes, gone non-finite.
@@ -480,7 +590,7 @@ mod tests {
         // their grains' step: nine groups, the first and fourth of one
         // grain's disks, the third, seventh and eighth of two grains') and
         // the rest one by one; disks (grains 26–35); a clump of 9, one by
-        // one; a disk.
+        // one; a disk; eight clumps.
         let mut disk_start: Vec<u32> = (0..=9).collect();
         for size in [12, 3, 2, 16, 4, 5, 3, 6, 9, 4, 5, 2, 7, 5, 4, 3, 6] {
             disk_start.push(disk_start.last().unwrap() + size);
@@ -489,6 +599,10 @@ mod tests {
         disk_start.extend(end + 1..=end + 10);
         let end = *disk_start.last().unwrap();
         disk_start.extend([end + 9, end + 10]);
+        // Eight clumps that end the block, stepped in lanes (grains 38–45).
+        for size in [2, 3, 2, 4, 2, 3, 5, 2] {
+            disk_start.push(disk_start.last().unwrap() + size);
+        }
         let n = disk_start.len() - 1;
         let disks = *disk_start.last().unwrap() as usize;
         let grain: Vec<u32> = (0..n)
@@ -509,7 +623,10 @@ mod tests {
         let mass: Vec<Real> = (0..n).map(|g| 1.0 + 0.1 * g as Real).collect();
         let mut inv_mass: Vec<Real> = mass.iter().map(|m| 1.0 / m).collect();
         inv_mass[3] = 0.0;
-        let inv_inertia: Vec<Real> = (0..n).map(|g| 3.0 - 0.1 * g as Real).collect();
+        let mut inv_inertia: Vec<Real> = (0..n).map(|g| 3.0 - 0.1 * g as Real).collect();
+        // A clump stepped in lanes that does not turn keeps its `cos θ` and
+        // `sin θ` as they are (set below, not those of `θ`).
+        inv_inertia[13] = 0.0;
         let consts = GrainConsts {
             mass: &mass,
             inv_mass: &inv_mass,
@@ -550,6 +667,7 @@ mod tests {
                             if let Some(g) = broken {
                                 states[g].vel.x = Real::INFINITY;
                             }
+                            (states[13].omega, states[13].cos, states[13].sin) = (0.0, 0.6, 0.8);
                             let mut kin: Vec<DiskKin> = (0..disks)
                                 .map(|d| DiskKin {
                                     p: Vec2::zeros(),

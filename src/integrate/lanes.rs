@@ -40,40 +40,61 @@ mod x86 {
     /// displacements into `worst` in grain order and returns the lanes
     /// whose state became non-finite.
     ///
+    /// With `CLUMPS` the eight grains are clumps instead, their contact
+    /// resultants `sums` (force x, force y, torque; `kin` and `loads` are
+    /// not read): each state is stepped, then its `cos θ` and `sin θ`
+    /// formed anew where it spins (with [`f64::sin_cos`], one grain at a
+    /// time, as the grain loop does), and written back whole; its disks
+    /// are left to be placed.
+    ///
     /// # Safety
     /// The CPU must have AVX-512F ([`crate::lanes::available`]).
     #[target_feature(enable = "avx512f")]
     #[allow(clippy::too_many_arguments)]
-    pub(in crate::integrate) unsafe fn step<const AFFINE: bool>(
+    pub(in crate::integrate) unsafe fn step<const AFFINE: bool, const CLUMPS: bool>(
         g: usize,
         states: &mut [GrainState],
         kin: &mut [DiskKin],
         loads: &[DiskLoad],
+        sums: &[[Real; LANES]; 3],
         c: &GrainConsts,
         k: &StepConsts,
         grad: &Mat2,
         worst: &mut Real,
     ) -> u8 {
-        let (states, kin, loads) = (&mut states[..LANES], &mut kin[..LANES], &loads[..LANES]);
+        let states = &mut states[..LANES];
+        let (kin, loads) = if CLUMPS {
+            (&mut kin[..0], &loads[..0])
+        } else {
+            (&mut kin[..LANES], &loads[..LANES])
+        };
         let (mass, inv_mass, inv_inertia) = (
             &c.mass[g..g + LANES],
             &c.inv_mass[g..g + LANES],
             &c.inv_inertia[g..g + LANES],
         );
-        // SAFETY: eight 64-byte states and kin lines, eight 24-byte loads
-        // and eight of each constant (the slices above), read as f64
-        // (repr(C)).
+        // SAFETY: eight 64-byte states and (one-disk grains) kin lines,
+        // eight 24-byte loads, eight of each constant (the slices above),
+        // read as f64 (repr(C)); or the resultants' 24 f64.
         let (s, l, line, mass, inv_mass, inv_inertia) = unsafe {
             (
                 transpose(rows(states.as_ptr() as *const f64)),
-                load_columns(loads.as_ptr() as *const f64),
-                transpose(rows(kin.as_ptr() as *const f64)),
+                if CLUMPS {
+                    sums.map(|x| _mm512_loadu_pd(x.as_ptr()))
+                } else {
+                    load_columns(loads.as_ptr() as *const f64)
+                },
+                if CLUMPS {
+                    [_mm512_setzero_pd(); LANES]
+                } else {
+                    transpose(rows(kin.as_ptr() as *const f64))
+                },
                 _mm512_loadu_pd(mass.as_ptr()),
                 _mm512_loadu_pd(inv_mass.as_ptr()),
                 _mm512_loadu_pd(inv_inertia.as_ptr()),
             )
         };
-        let [mut px, mut py, mut vx, mut vy, mut theta, mut omega, cos, sin] = s;
+        let [mut px, mut py, mut vx, mut vy, mut theta, mut omega, mut cos, mut sin] = s;
         let [cx, cy, mut t] = l;
         let mut fx = add(cx, mul(mass, _mm512_set1_pd(k.gravity.x)));
         let mut fy = add(cy, mul(mass, _mm512_set1_pd(k.gravity.y)));
@@ -107,7 +128,11 @@ mod x86 {
             )
         };
         let (mut kvx, mut kvy, mut p0x, mut p0y) = (vx, vy, line[6], line[7]);
-        if AFFINE {
+        if AFFINE && CLUMPS {
+            let (lx, ly) = field(x0, y0);
+            px = add(px, mul(dt, lx));
+            py = add(py, mul(dt, ly));
+        } else if AFFINE {
             let (lx, ly) = field(x0, y0);
             px = add(px, mul(dt, lx));
             py = add(py, mul(dt, ly));
@@ -119,6 +144,30 @@ mod x86 {
             (p0x, p0y) = (add(p0x, mul(dt, lx)), add(p0y, mul(dt, ly)));
         }
         theta = add(theta, mul(dt, omega));
+        let sum = add(add(add(add(add(px, py), vx), vy), omega), theta);
+        let bad = !_mm512_cmp_pd_mask::<_CMP_LT_OQ>(abs(sum), _mm512_set1_pd(Real::INFINITY));
+        if CLUMPS {
+            let lanes = |x: __m512d| {
+                let mut a = [0.0; LANES];
+                _mm512_storeu_pd(a.as_mut_ptr(), x);
+                a
+            };
+            let (th, om, mut c, mut s) = (lanes(theta), lanes(omega), lanes(cos), lanes(sin));
+            for l in 0..LANES {
+                if om[l] != 0.0 {
+                    (s[l], c[l]) = th[l].sin_cos();
+                }
+            }
+            (cos, sin) = (_mm512_loadu_pd(c.as_ptr()), _mm512_loadu_pd(s.as_ptr()));
+            for (lane, row) in transpose([px, py, vx, vy, theta, omega, cos, sin])
+                .into_iter()
+                .enumerate()
+            {
+                // SAFETY: the eight states above.
+                unsafe { _mm512_storeu_pd(states.as_mut_ptr().add(lane) as *mut f64, row) };
+            }
+            return bad;
+        }
         let state_rows = transpose([px, py, vx, vy, theta, omega, cos, sin]);
         // The disk's centre, velocity and spin (and in a cell its build
         // position); its radius (field 5) is not written.
@@ -141,8 +190,7 @@ mod x86 {
         for d in d2 {
             *worst = larger(*worst, d);
         }
-        let sum = add(add(add(add(add(px, py), vx), vy), omega), theta);
-        !_mm512_cmp_pd_mask::<_CMP_LT_OQ>(abs(sum), _mm512_set1_pd(Real::INFINITY))
+        bad
     }
 
     /// Places the eight disks `kin[..8]` (offsets `offset[..8]`, owning
