@@ -15,9 +15,9 @@
 # (every eight disks' grain states transposed, not broadcast where the
 # eight are of one grain or two), with benches/lanes/clumps_one_by_one.patch
 # (every clump stepped by the grain loop, not eight at a time in lanes
-# after their resultants) and resultants_one_by_one.patch (eight clumps
-# stepped in lanes, but each one's resultant summed by the grain loop's
-# code, its disks' torque terms not formed in lanes), with
+# after their resultants) and torque_terms.patch (the eight clumps'
+# disks' torque terms formed in lanes before their sums; tried and not
+# kept), with
 # benches/lanes/no_dormant.patch (every
 # candidate pair evaluated, none left dormant) and wake_eighth.patch
 # (pairs left dormant beyond an eighth of the skin, not a quarter), with
@@ -49,6 +49,6 @@ bench_args lanes.sh 5 "$@"
 [ ${#packings[@]} -gt 0 ] || packings=("$here/presets/packings/settled_2000.csv" "$here/benches/packings/settled_20000.csv" "$here/benches/packings/settled_100000.csv" "$here/presets/packings/settled_clump_2000.csv")
 grep -q avx512f /proc/cpuinfo || echo "lanes.sh: this CPU has no AVX-512F; every variant runs the scalar loop" >&2
 base=$here/target/bench/lanes
-variants=${VARIANTS:-"head not_ahead two_behind no_prefetch prefetch_always integrator_scalar place_right_behind place_transposed clumps_one_by_one resultants_one_by_one no_dormant wake_eighth tiles scatter_all scalar"}
+variants=${VARIANTS:-"head not_ahead two_behind no_prefetch prefetch_always integrator_scalar place_right_behind place_transposed clumps_one_by_one torque_terms no_dormant wake_eighth tiles scatter_all scalar"}
 patch_variants "$base" "$here/benches/lanes" $variants
 variant_tables "$base" "$rounds" "$steps" "$variants" "${packings[@]}"

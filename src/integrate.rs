@@ -244,23 +244,23 @@ fn integrate_block<const AFFINE: bool>(
             o += lanes::LANES;
             continue;
         }
-        // Eight clumps: their resultants summed (the disks' torque terms
-        // in lanes), their states stepped in lanes, their disks placed
-        // behind as below.
+        // Eight clumps: their resultants summed one by one, their states
+        // stepped in lanes, their disks placed behind as below.
         #[cfg(target_arch = "x86_64")]
         if in_lanes
             && o + lanes::LANES <= states.len()
             && (g..g + lanes::LANES).all(|h| c.disk_start[h + 1] - c.disk_start[h] > 1)
         {
-            if AFFINE {
-                for (lane, s) in states[o..o + lanes::LANES].iter().enumerate() {
-                    let h = g + lane;
+            let mut sums = [[0.0; lanes::LANES]; 3];
+            for (lane, s) in states[o..o + lanes::LANES].iter().enumerate() {
+                let h = g + lane;
+                if AFFINE {
                     let m = &mut arm_moment[h / STRESS_CHUNK - c0];
                     add_arm_moment(m, s, c.disk_start, h, offset, loads, d_base);
                 }
+                let (f, t) = contact_resultant(h, s, c.disk_start, offset, loads, d_base);
+                (sums[0][lane], sums[1][lane], sums[2][lane]) = (f.x, f.y, t);
             }
-            // SAFETY: the CPU has AVX-512F (`crate::lanes::available`).
-            let sums = unsafe { lanes::resultants(g, &states[o..], &c, offset, loads, d_base) };
             // SAFETY: the CPU has AVX-512F (`crate::lanes::available`).
             let b = unsafe {
                 lanes::step::<AFFINE, true>(
@@ -571,13 +571,11 @@ mod tests {
     /// stepped in lanes, and clumps' disks placed eight at a time, give the
     /// bits of the grain-by-grain loop: states, disks, the displacement and
     /// the first non-finite grain, on 9 disks, a run of 17 clumps of 2–16
-    /// disks (two runs of eight stepped in lanes, their torque terms formed
-    /// in lanes and, past their last whole eight disks, not; one with a
-    /// clump that does not spin; the last clump not; nine groups of their disks
+    /// disks (two runs of eight stepped in lanes, one of them with a clump
+    /// that does not spin, the last clump not; nine groups of their disks
     /// placed in lanes, of one grain, two or three, the rest not), 10 disks
     /// (a run in lanes, two not), a clump of 9, a disk and eight clumps
-    /// stepped in lanes that end the block (their torque terms not in
-    /// lanes: 271 disks),
+    /// stepped in lanes that end the block,
     /// with and without local damping of either kind and a cell's mean
     /// field, one grain held (no inverse mass) and one, a disk or a clump
     /// placed in lanes, gone non-finite.
@@ -601,9 +599,8 @@ mod tests {
         disk_start.extend(end + 1..=end + 10);
         let end = *disk_start.last().unwrap();
         disk_start.extend([end + 9, end + 10]);
-        // Eight clumps that end the block, stepped in lanes (grains 38–45),
-        // too many disks to form their torque terms in lanes.
-        for size in [2, 3, 2, 4, 2, 3, 5, 250] {
+        // Eight clumps that end the block, stepped in lanes (grains 38–45).
+        for size in [2, 3, 2, 4, 2, 3, 5, 2] {
             disk_start.push(disk_start.last().unwrap() + size);
         }
         let n = disk_start.len() - 1;

@@ -12,7 +12,7 @@
 pub(super) const LANES: usize = 8;
 
 #[cfg(target_arch = "x86_64")]
-pub(super) use x86::{place, resultants, step};
+pub(super) use x86::{place, step};
 
 /// The lanes on x86-64: AVX-512F intrinsics.
 #[cfg(target_arch = "x86_64")]
@@ -296,104 +296,6 @@ mod x86 {
         _mm512_storeu_pd(d2.as_mut_ptr(), add(mul(dx, dx), mul(dy, dy)));
         d2.into_iter().fold(worst, larger)
     }
-
-    /// The contact resultants of the eight clumps `g..g + 8`
-    /// (`states[..8]`; `loads` and `offset` from global disk `d_base`) as
-    /// [`super::super::contact_resultant`] sums each: force x, force y and
-    /// torque about the centre. Each disk's torque term `t + arm × f` is
-    /// formed in lanes, eight disks at a time (each lane taking its
-    /// grain's `cos θ` and `sin θ` by permutation), with the same
-    /// operations; then each clump's terms and forces are added in disk
-    /// order from zero, one clump at a time, as there. So the same bits.
-    /// Disks past the lanes' last whole eight, and a batch of more than
-    /// [`TERMS`] disks, are summed as the grain loop sums them.
-    ///
-    /// # Safety
-    /// The CPU must have AVX-512F ([`crate::lanes::available`]).
-    #[target_feature(enable = "avx512f")]
-    pub(in crate::integrate) unsafe fn resultants(
-        g: usize,
-        states: &[GrainState],
-        c: &GrainConsts,
-        offset: &[Vec2],
-        loads: &[DiskLoad],
-        d_base: usize,
-    ) -> [[Real; LANES]; 3] {
-        let (states, ds) = (&states[..LANES], &c.disk_start[g..g + LANES + 1]);
-        let mut out = [[0.0; LANES]; 3];
-        let (d0, d1) = (ds[0] as usize, ds[LANES] as usize);
-        if d1 - d0 > TERMS {
-            for (lane, s) in states.iter().enumerate() {
-                let (f, t) = contact_resultant(g + lane, s, c.disk_start, offset, loads, d_base);
-                (out[0][lane], out[1][lane], out[2][lane]) = (f.x, f.y, t);
-            }
-            return out;
-        }
-        let (loads, offset, grain) = (
-            &loads[d0 - d_base..d1 - d_base],
-            &offset[d0..d1],
-            &c.grain[d0..d1],
-        );
-        let field = |x: fn(&GrainState) -> Real| {
-            let v: [Real; LANES] = std::array::from_fn(|l| x(&states[l]));
-            // SAFETY: eight f64 read from an array.
-            unsafe { _mm512_loadu_pd(v.as_ptr()) }
-        };
-        let (cos, sin) = (field(|s| s.cos), field(|s| s.sin));
-        let mut term = [0.0; TERMS];
-        let lanes_end = (d1 - d0) / LANES * LANES;
-        for d in (0..lanes_end).step_by(LANES) {
-            // SAFETY: disks `d..d + 8` of the batch (the slices above hold
-            // `d1 - d0 ≥ d + 8`): eight u32, 24 f64 of loads, 16 of
-            // offsets (repr(C)).
-            let (at, l, o) = unsafe {
-                (
-                    _mm512_cvtepu32_epi64(_mm256_loadu_si256(grain.as_ptr().add(d) as *const _)),
-                    load_columns(loads.as_ptr().add(d) as *const f64),
-                    offset.as_ptr().add(d) as *const f64,
-                )
-            };
-            // Each disk's grain among the eight (`permutexvar` reads the
-            // index's low three bits; the batch's disks are its grains').
-            let at = _mm512_sub_epi64(at, _mm512_set1_epi64(g as i64));
-            let (cs, sn) = (
-                _mm512_permutexvar_pd(at, cos),
-                _mm512_permutexvar_pd(at, sin),
-            );
-            // SAFETY: the sixteen f64 of offsets above.
-            let (ox, oy) = permute2(
-                unsafe { _mm512_loadu_pd(o) },
-                unsafe { _mm512_loadu_pd(o.add(8)) },
-                [0, 2, 4, 6, 8, 10, 12, 14],
-                [1, 3, 5, 7, 9, 11, 13, 15],
-            );
-            let [lx, ly, lt] = l;
-            // `rotate`, then `l.t + cross(a, l.f)`.
-            let ax = sub(mul(cs, ox), mul(sn, oy));
-            let ay = add(mul(sn, ox), mul(cs, oy));
-            let tt = add(lt, sub(mul(ax, ly), mul(ay, lx)));
-            // SAFETY: `d + 8 ≤ lanes_end ≤ TERMS`.
-            unsafe { _mm512_storeu_pd(term.as_mut_ptr().add(d), tt) };
-        }
-        for d in lanes_end..d1 - d0 {
-            let (s, l) = (&states[grain[d] as usize - g], loads[d]);
-            term[d] = l.t + cross(rotate(s.cos, s.sin, offset[d]), l.f);
-        }
-        for lane in 0..LANES {
-            let (a, b) = (ds[lane] as usize - d0, ds[lane + 1] as usize - d0);
-            let (mut f, mut t) = (Vec2::zeros(), 0.0);
-            for (l, tt) in loads[a..b].iter().zip(&term[a..b]) {
-                f += l.f;
-                t += tt;
-            }
-            (out[0][lane], out[1][lane], out[2][lane]) = (f.x, f.y, t);
-        }
-        out
-    }
-
-    /// The most disks of eight clumps whose torque terms [`resultants`]
-    /// forms in lanes (a 2 KiB buffer).
-    const TERMS: usize = 256;
 
     /// The force, then the torque, of eight 24-byte loads at `p`.
     ///
