@@ -2,7 +2,9 @@
 //! * The interior void ratio of a square lattice of touching disks is
 //!   `4/π − 1 = 0.2732`, exactly when the window's edges run between
 //!   disks, within the grid's error when they cut disks through their
-//!   centres; the box's void ratio of the same lattice is the same.
+//!   centres; the box's void ratio of the same lattice is the same. The
+//!   window's solid on two areas in one pass is each one's own, bit for
+//!   bit.
 //! * Rattlers (fewer than two contacts) are removed repeatedly: a grain
 //!   held only by a rattler rattles too, and `Z_m` counts the rest.
 //! * The sliding fraction is 1 for a contact dragged past its Coulomb
@@ -44,6 +46,42 @@ fn interior_void_ratio_of_a_square_lattice() {
     assert!((e - exact).abs() < 1e-3, "cut window: e {e}");
     // An inset that leaves no window has no void ratio.
     assert!(interior::void_ratio(&sim, 11.0 * r).is_none());
+}
+
+/// The interior window's solid on several areas at once (what each history
+/// row's two interior void ratios share) is, area by area, the bits of a
+/// pass over that area alone: with the window through disk centres and
+/// corners, and areas that differ grain by grain.
+#[test]
+fn one_pass_over_the_window_gives_each_area_its_own_bits() {
+    let r = 1e-4;
+    let sim = Simulation::new(common::square_lattice(10, r, 0.0, quiet())).unwrap();
+    let win = interior::window(&sim, 3.0 * r).unwrap();
+    let solid = sim.grains().area.clone();
+    let other: Vec<f64> = solid
+        .iter()
+        .enumerate()
+        .map(|(g, a)| a * (1.0 + 0.37 * (g % 7) as f64))
+        .collect();
+    let both = interior::solids_in(&sim, &win, [&solid, &other]);
+    let alone = [&solid, &other].map(|a| interior::solids_in(&sim, &win, [a])[0]);
+    assert_eq!(
+        both.map(f64::to_bits),
+        alone.map(f64::to_bits),
+        "{both:?} against {alone:?}"
+    );
+    assert_ne!(
+        both[0], both[1],
+        "the areas must differ for the test to tell them apart"
+    );
+    let [e, e_outline] = interior::void_ratios(&sim, 3.0 * r);
+    assert_eq!(e, interior::void_ratio(&sim, 3.0 * r));
+    assert_eq!(e_outline, interior::void_ratio_outline(&sim, 3.0 * r));
+    assert_eq!(
+        interior::void_ratios(&sim, 11.0 * r),
+        [None, None],
+        "no window"
+    );
 }
 
 #[test]

@@ -25,33 +25,40 @@ pub fn window(sim: &Simulation, inset: Real) -> Option<[Real; 4]> {
 /// no window, or when no solid lies in it. A periodic cell has no walls
 /// to keep away from: its interior is the whole cell.
 pub fn void_ratio(sim: &Simulation, inset: Real) -> Option<Real> {
-    if sim.cell().is_some() {
-        return super::void_ratio(sim);
-    }
-    let win = window(sim, inset)?;
-    let solid = solid_in(sim, &win, &sim.grains().area);
-    let area = (win[1] - win[0]) * (win[3] - win[2]);
-    (solid > 0.0).then(|| (area - solid) / solid)
+    void_ratios(sim, inset)[0]
 }
 
 /// [`void_ratio`] on the grains' outline areas (`e_interior_outline`).
 pub fn void_ratio_outline(sim: &Simulation, inset: Real) -> Option<Real> {
-    if sim.cell().is_some() {
-        return super::void_ratio_outline(sim);
-    }
-    let win = window(sim, inset)?;
-    let solid = solid_in(sim, &win, &sim.grains().outline_area);
-    let area = (win[1] - win[0]) * (win[3] - win[2]);
-    (solid > 0.0).then(|| (area - solid) / solid)
+    void_ratios(sim, inset)[1]
 }
 
-/// The grains' area inside the window `win` `[x0, x1, y0, y1]` (m²): each
-/// grain's `areas` entry (its solid, or its outline) times the fraction of
-/// its disks' area inside.
-pub fn solid_in(sim: &Simulation, win: &[Real; 4], areas: &[Real]) -> Real {
+/// [`void_ratio`] and [`void_ratio_outline`] from one pass over the
+/// grains (each grain's share of the window found once, for both).
+pub fn void_ratios(sim: &Simulation, inset: Real) -> [Option<Real>; 2] {
+    if sim.cell().is_some() {
+        return [super::void_ratio(sim), super::void_ratio_outline(sim)];
+    }
+    let Some(win) = window(sim, inset) else {
+        return [None; 2];
+    };
+    let g = sim.grains();
+    let area = (win[1] - win[0]) * (win[3] - win[2]);
+    solids_in(sim, &win, [&g.area, &g.outline_area])
+        .map(|solid| (solid > 0.0).then(|| (area - solid) / solid))
+}
+
+/// The grains' area inside the window `win` `[x0, x1, y0, y1]` (m²), for
+/// each of `areas`: each grain's entry (its solid, or its outline) times
+/// the fraction of its disks' area inside.
+pub fn solids_in<const N: usize>(
+    sim: &Simulation,
+    win: &[Real; 4],
+    areas: [&[Real]; N],
+) -> [Real; N] {
     let grains = sim.grains();
     let kin = &sim.disks().kin;
-    let mut solid = 0.0;
+    let mut solid = [0.0; N];
     for g in 0..grains.len() {
         let disks = &kin[grains.disks(g)];
         let mut b = [
@@ -95,7 +102,9 @@ pub fn solid_in(sim: &Simulation, win: &[Real; 4], areas: &[Real]) -> Real {
             }
             inside / all
         };
-        solid += fraction * areas[g];
+        for (s, a) in solid.iter_mut().zip(areas) {
+            *s += fraction * a[g];
+        }
     }
     solid
 }
@@ -138,7 +147,7 @@ pub fn bands(sim: &Simulation, solid: Solid) -> Option<Bands> {
         Solid::Outline => &sim.grains().outline_area,
     };
     let fraction =
-        |win: [Real; 4]| solid_in(sim, &win, area) / ((win[1] - win[0]) * (win[3] - win[2]));
+        |win: [Real; 4]| solids_in(sim, &win, [area])[0] / ((win[1] - win[0]) * (win[3] - win[2]));
     let (dx, dy) = ((x1 - x0) / 3.0, (y1 - y0) / 3.0);
     Some(Bands {
         bottom: fraction([x0, x1, y0, y0 + dy]),

@@ -144,6 +144,7 @@ impl HistoryRow {
         let (p, q) = (0.5 * (sx + sy), 0.5 * (sy - sx));
         let u = if p0 > 0.0 { p0 - p } else { 0.0 };
         let fabric = measure::fabric(sim);
+        let [e_interior, e_interior_outline] = measure::interior::void_ratios(sim, interior_inset);
         HistoryRow {
             step,
             time,
@@ -169,14 +170,13 @@ impl HistoryRow {
             eps_y_total: total.1,
             eps_v_total: total.2,
             p_contacts: measure::pair_pressure(sim).unwrap_or(0.0),
-            e_interior: measure::interior::void_ratio(sim, interior_inset).unwrap_or(Real::NAN),
+            e_interior: e_interior.unwrap_or(Real::NAN),
             z_mechanical: fabric.z_mechanical,
             sliding_fraction: fabric.sliding_fraction,
             tau_xy: txy,
             gamma_xy: sim.cell().map_or(0.0, |c| c.shear()),
             e_outline: measure::void_ratio_outline(sim).unwrap_or(Real::NAN),
-            e_interior_outline: measure::interior::void_ratio_outline(sim, interior_inset)
-                .unwrap_or(Real::NAN),
+            e_interior_outline: e_interior_outline.unwrap_or(Real::NAN),
         }
     }
 
