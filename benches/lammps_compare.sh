@@ -35,7 +35,7 @@ for r in range(1, rounds + 1):
     rows.append((lmp, o1["ns_per_grain_step"], lmp / o1["ns_per_grain_step"], o1["wall_s"] / o2["wall_s"], o1["heap_bytes_per_disk"]))
 med = lambda k: statistics.median(x[k] for x in rows)
 rng = lambda k: f"{min(x[k] for x in rows):.2f}-{max(x[k] for x in rows):.2f}"
-unit = "grain" if "clump" in name else "disk"
+unit = "grain" if o1["grains"] != o1["disks"] else "disk"
 print(f"{name:20s} LAMMPS {med(0):6.1f}  grainlab {med(1):6.1f} ns per {unit}-step | "
       f"grainlab/LAMMPS speed {med(2):4.2f}x ({rng(2)}) | 2 threads/1 thread {med(3):4.2f}x ({rng(3)}) | "
       f"{med(4):.0f} heap B/disk | {rounds} rounds")
