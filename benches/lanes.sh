@@ -36,7 +36,9 @@
 # changes only the cell, which this script does not time: build it with
 # patched_build (benches/patched_build.sh) and time it with GRAINLAB= in
 # benches/periodic_speed.sh. benches/lanes/count_image_batches.patch is
-# not a variant either: it counts a cell's batches with an image.
+# not a variant either: it counts a cell's batches with an image; nor is
+# benches/lanes/count_broad_tests.patch, which counts the broad phase's
+# tests, groups of lanes and runs of cells and prints them at exit.
 # Prints each variant's medians and minima (ns per particle-step: whole
 # step, contact loop, integrator). All give the same bits
 # (benches/same_outputs.sh; the lanes' unit tests).
