@@ -128,14 +128,12 @@ mod x86 {
             )
         };
         let (mut kvx, mut kvy, mut p0x, mut p0y) = (vx, vy, line[6], line[7]);
-        if AFFINE && CLUMPS {
+        if AFFINE {
             let (lx, ly) = field(x0, y0);
             px = add(px, mul(dt, lx));
             py = add(py, mul(dt, ly));
-        } else if AFFINE {
-            let (lx, ly) = field(x0, y0);
-            px = add(px, mul(dt, lx));
-            py = add(py, mul(dt, ly));
+        }
+        if AFFINE && !CLUMPS {
             // The disk carries the mean field at the grain's new centre;
             // its build position moves with the field.
             let (lx, ly) = field(px, py);
@@ -147,18 +145,19 @@ mod x86 {
         let sum = add(add(add(add(add(px, py), vx), vy), omega), theta);
         let bad = !_mm512_cmp_pd_mask::<_CMP_LT_OQ>(abs(sum), _mm512_set1_pd(Real::INFINITY));
         if CLUMPS {
-            let lanes = |x: __m512d| {
+            let spill = |x: __m512d| {
                 let mut a = [0.0; LANES];
                 _mm512_storeu_pd(a.as_mut_ptr(), x);
                 a
             };
-            let (th, om, mut c, mut s) = (lanes(theta), lanes(omega), lanes(cos), lanes(sin));
+            let (th, om) = (spill(theta), spill(omega));
+            let (mut cs, mut sn) = (spill(cos), spill(sin));
             for l in 0..LANES {
                 if om[l] != 0.0 {
-                    (s[l], c[l]) = th[l].sin_cos();
+                    (sn[l], cs[l]) = th[l].sin_cos();
                 }
             }
-            (cos, sin) = (_mm512_loadu_pd(c.as_ptr()), _mm512_loadu_pd(s.as_ptr()));
+            (cos, sin) = (_mm512_loadu_pd(cs.as_ptr()), _mm512_loadu_pd(sn.as_ptr()));
             for (lane, row) in transpose([px, py, vx, vy, theta, omega, cos, sin])
                 .into_iter()
                 .enumerate()
