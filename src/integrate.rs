@@ -211,6 +211,20 @@ fn integrate_block<const AFFINE: bool>(
     let (mut pending, mut placed_to) = (0, 0);
     let mut o = 0;
     while o < states.len() {
+        // The stepped clumps' disks, all but the last few, in lanes.
+        worst = place_behind::<AFFINE>(
+            first,
+            states,
+            kin,
+            &c,
+            offset,
+            d_base,
+            &k,
+            &l,
+            &mut pending,
+            placed_to,
+            worst,
+        );
         let g = first + o;
         let (d0, d1) = (c.disk_start[g] as usize, c.disk_start[g + 1] as usize);
         if pending < placed_to && d1 - d0 == 1 {
@@ -283,19 +297,6 @@ fn integrate_block<const AFFINE: bool>(
             }
             placed_to = c.disk_start[g + lanes::LANES] as usize;
             o += lanes::LANES;
-            worst = place_behind::<AFFINE>(
-                first,
-                states,
-                kin,
-                &c,
-                offset,
-                d_base,
-                &k,
-                &l,
-                &mut pending,
-                placed_to,
-                worst,
-            );
             continue;
         }
         let s = &mut states[o];
@@ -359,19 +360,6 @@ fn integrate_block<const AFFINE: bool>(
         {
             bad = g as u32;
         }
-        worst = place_behind::<AFFINE>(
-            first,
-            states,
-            kin,
-            &c,
-            offset,
-            d_base,
-            &k,
-            &l,
-            &mut pending,
-            placed_to,
-            worst,
-        );
     }
     let run = pending..placed_to;
     worst = place_run::<AFFINE>(first, states, kin, &c, offset, d_base, &k, &l, run, worst);
