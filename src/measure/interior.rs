@@ -238,8 +238,10 @@ mod tests {
             (1.0, 2.0, 0.25),
             (0.5, 1.0, 0.7),
             (0.5, 1.0, 0.1),
+            (5.0, 5.0, 0.2),
+            (0.02, 1.98, 1e-3),
+            (-0.1, 0.05, 0.15),
         ];
-        cases.extend([(5.0, 5.0, 0.2), (0.02, 1.98, 1e-3), (-0.1, 0.05, 0.15)]);
         // Both edges through grid points: column 40 at x = 1, row 20 at
         // y = 2, exactly (all in binary fractions).
         cases.push((0.8671875, 2.1796875, 0.5));
